@@ -1,0 +1,18 @@
+# The hullopt executable: one subcommand per module (app/src/cmd_<module>.cpp), wired in main.cpp.
+set(app_sources src/main.cpp src/cmd_hull.cpp)
+set(app_libs hullopt::nurbs hullopt::iges)
+set(app_defs "")
+foreach(module gridgen rans selfprop zigzag optimizer)
+  if(TARGET hullopt_${module} AND EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/src/cmd_${module}.cpp")
+    list(APPEND app_sources src/cmd_${module}.cpp)
+    list(APPEND app_libs hullopt::${module})
+    string(TOUPPER ${module} upper)
+    list(APPEND app_defs HULLOPT_HAVE_${upper}=1)
+  endif()
+endforeach()
+
+add_executable(hullopt ${app_sources})
+target_include_directories(hullopt PRIVATE include)
+target_compile_definitions(hullopt PRIVATE ${app_defs} HULLOPT_VERSION="${PROJECT_VERSION}")
+target_link_libraries(hullopt PRIVATE ${app_libs} hullopt_warnings CLI11::CLI11 nlohmann_json::nlohmann_json fmt::fmt)
+set_target_properties(hullopt PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)

@@ -1,0 +1,1 @@
+// IGES read and write (being written).

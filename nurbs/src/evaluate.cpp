@@ -1,0 +1,270 @@
+#include "hullopt/nurbs/evaluate.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include <Eigen/Geometry>
+
+namespace hullopt::nurbs {
+
+int find_span(const std::vector<double>& knots, int degree, double u) {
+  const int n = static_cast<int>(knots.size()) - degree - 2;  // index of the last pole
+  const auto at = [&](int i) { return knots[static_cast<size_t>(i)]; };
+  if (u >= at(n + 1)) {
+    // End of the range: the last span with non-zero length.
+    int span = n;
+    while (span > degree && at(span) >= at(n + 1)) --span;
+    return span;
+  }
+  if (u <= at(degree)) {
+    int span = degree;
+    while (span < n && at(span + 1) <= at(degree)) ++span;
+    return span;
+  }
+  // Binary search for knots[span] <= u < knots[span + 1].
+  const auto first = knots.begin() + degree;
+  const auto last = knots.begin() + n + 2;
+  const auto it = std::upper_bound(first, last, u);
+  return static_cast<int>(it - knots.begin()) - 1;
+}
+
+void basis_functions(const std::vector<double>& knots, int degree, int span, double u, double* out) {
+  constexpr int kMaxDegree = 31;
+  double left[kMaxDegree + 1];
+  double right[kMaxDegree + 1];
+  out[0] = 1.0;
+  for (int j = 1; j <= degree; ++j) {
+    left[j] = u - knots[static_cast<size_t>(span + 1 - j)];
+    right[j] = knots[static_cast<size_t>(span + j)] - u;
+    double saved = 0.0;
+    for (int r = 0; r < j; ++r) {
+      const double temp = out[r] / (right[r + 1] + left[j - r]);
+      out[r] = saved + right[r + 1] * temp;
+      saved = left[j - r] * temp;
+    }
+    out[j] = saved;
+  }
+}
+
+void basis_derivatives(const std::vector<double>& knots, int degree, int span, double u, int n,
+                       std::vector<std::vector<double>>& ders) {
+  const int p = degree;
+  std::vector<std::vector<double>> ndu(static_cast<size_t>(p + 1), std::vector<double>(static_cast<size_t>(p + 1)));
+  std::vector<double> left(static_cast<size_t>(p + 1)), right(static_cast<size_t>(p + 1));
+  const auto K = [&](int i) { return knots[static_cast<size_t>(i)]; };
+  const auto at = [](std::vector<std::vector<double>>& m, int i, int j) -> double& {
+    return m[static_cast<size_t>(i)][static_cast<size_t>(j)];
+  };
+  at(ndu, 0, 0) = 1.0;
+  for (int j = 1; j <= p; ++j) {
+    left[static_cast<size_t>(j)] = u - K(span + 1 - j);
+    right[static_cast<size_t>(j)] = K(span + j) - u;
+    double saved = 0.0;
+    for (int r = 0; r < j; ++r) {
+      at(ndu, j, r) = right[static_cast<size_t>(r + 1)] + left[static_cast<size_t>(j - r)];
+      const double temp = at(ndu, r, j - 1) / at(ndu, j, r);
+      at(ndu, r, j) = saved + right[static_cast<size_t>(r + 1)] * temp;
+      saved = left[static_cast<size_t>(j - r)] * temp;
+    }
+    at(ndu, j, j) = saved;
+  }
+  ders.assign(static_cast<size_t>(n + 1), std::vector<double>(static_cast<size_t>(p + 1), 0.0));
+  for (int j = 0; j <= p; ++j) at(ders, 0, j) = at(ndu, j, p);
+  std::vector<std::vector<double>> a(2, std::vector<double>(static_cast<size_t>(p + 1)));
+  for (int r = 0; r <= p; ++r) {
+    int s1 = 0, s2 = 1;
+    at(a, 0, 0) = 1.0;
+    for (int k = 1; k <= n; ++k) {
+      double d = 0.0;
+      const int rk = r - k, pk = p - k;
+      if (r >= k) {
+        at(a, s2, 0) = at(a, s1, 0) / at(ndu, pk + 1, rk);
+        d = at(a, s2, 0) * at(ndu, rk, pk);
+      }
+      const int j1 = rk >= -1 ? 1 : -rk;
+      const int j2 = (r - 1 <= pk) ? k - 1 : p - r;
+      for (int j = j1; j <= j2; ++j) {
+        at(a, s2, j) = (at(a, s1, j) - at(a, s1, j - 1)) / at(ndu, pk + 1, rk + j);
+        d += at(a, s2, j) * at(ndu, rk + j, pk);
+      }
+      if (r <= pk) {
+        at(a, s2, k) = -at(a, s1, k - 1) / at(ndu, pk + 1, r);
+        d += at(a, s2, k) * at(ndu, r, pk);
+      }
+      at(ders, k, r) = d;
+      std::swap(s1, s2);
+    }
+  }
+  int factor = p;
+  for (int k = 1; k <= n; ++k) {
+    for (int j = 0; j <= p; ++j) at(ders, k, j) *= factor;
+    factor *= (p - k);
+  }
+}
+
+namespace {
+
+using Vec4 = Eigen::Vector4d;
+
+// Binomial coefficient for the small orders used here.
+double binomial(int n, int k) {
+  double r = 1.0;
+  for (int i = 1; i <= k; ++i) r = r * (n - k + i) / i;
+  return r;
+}
+
+}  // namespace
+
+std::vector<Point3> derivatives(const Curve& curve, double u, int order) {
+  const int p = curve.degree;
+  const int span = find_span(curve.knots, p, u);
+  const int du = std::min(order, p);
+  std::vector<std::vector<double>> nders;
+  basis_derivatives(curve.knots, p, span, u, du, nders);
+  // Homogeneous derivatives Aw(k) = sum N^(k) w P, w(k) = sum N^(k) w.
+  std::vector<Vec4> cw(static_cast<size_t>(order + 1), Vec4::Zero());
+  for (int k = 0; k <= du; ++k) {
+    for (int j = 0; j <= p; ++j) {
+      const auto idx = static_cast<size_t>(span - p + j);
+      const double w = curve.weight(idx);
+      const double n = nders[static_cast<size_t>(k)][static_cast<size_t>(j)];
+      cw[static_cast<size_t>(k)].head<3>() += n * w * curve.poles[idx];
+      cw[static_cast<size_t>(k)][3] += n * w;
+    }
+  }
+  std::vector<Point3> out(static_cast<size_t>(order + 1));
+  for (int k = 0; k <= order; ++k) {
+    Point3 v = cw[static_cast<size_t>(k)].head<3>();
+    for (int i = 1; i <= k; ++i)
+      v -= binomial(k, i) * cw[static_cast<size_t>(i)][3] * out[static_cast<size_t>(k - i)];
+    out[static_cast<size_t>(k)] = v / cw[0][3];
+  }
+  return out;
+}
+
+Point3 point(const Curve& curve, double u) {
+  const int p = curve.degree;
+  const int span = find_span(curve.knots, p, u);
+  double n[32];
+  basis_functions(curve.knots, p, span, u, n);
+  Point3 s = Point3::Zero();
+  double w = 0.0;
+  for (int j = 0; j <= p; ++j) {
+    const auto idx = static_cast<size_t>(span - p + j);
+    const double wj = curve.weight(idx) * n[j];
+    s += wj * curve.poles[idx];
+    w += wj;
+  }
+  return s / w;
+}
+
+Point3 point(const Surface& surface, double u, double v) {
+  const int p = surface.degree_u, q = surface.degree_v;
+  const int su = find_span(surface.knots_u, p, u);
+  const int sv = find_span(surface.knots_v, q, v);
+  double nu[32], nv[32];
+  basis_functions(surface.knots_u, p, su, u, nu);
+  basis_functions(surface.knots_v, q, sv, v, nv);
+  Point3 s = Point3::Zero();
+  double w = 0.0;
+  for (int i = 0; i <= p; ++i) {
+    const int ii = su - p + i;
+    for (int j = 0; j <= q; ++j) {
+      const int jj = sv - q + j;
+      const double c = nu[i] * nv[j] * surface.weight(ii, jj);
+      s += c * surface.pole(ii, jj);
+      w += c;
+    }
+  }
+  return s / w;
+}
+
+SurfaceDerivatives derivatives(const Surface& surface, double u, double v, int order) {
+  const int p = surface.degree_u, q = surface.degree_v;
+  const int su = find_span(surface.knots_u, p, u);
+  const int sv = find_span(surface.knots_v, q, v);
+  std::vector<std::vector<double>> nu, nv;
+  const int d = std::clamp(order, 0, 2);
+  basis_derivatives(surface.knots_u, p, su, u, std::min(d, p), nu);
+  basis_derivatives(surface.knots_v, q, sv, v, std::min(d, q), nv);
+  nu.resize(3, std::vector<double>(static_cast<size_t>(p + 1), 0.0));
+  nv.resize(3, std::vector<double>(static_cast<size_t>(q + 1), 0.0));
+  // Homogeneous partial derivatives A(k, l) for k + l <= d.
+  Vec4 a[3][3];
+  for (auto& row : a)
+    for (auto& e : row) e.setZero();
+  for (int i = 0; i <= p; ++i) {
+    const int ii = su - p + i;
+    for (int j = 0; j <= q; ++j) {
+      const int jj = sv - q + j;
+      const double w = surface.weight(ii, jj);
+      Vec4 pw;
+      pw << w * surface.pole(ii, jj), w;
+      for (int k = 0; k <= d; ++k)
+        for (int l = 0; k + l <= d; ++l)
+          a[k][l] += nu[static_cast<size_t>(k)][static_cast<size_t>(i)] *
+                     nv[static_cast<size_t>(l)][static_cast<size_t>(j)] * pw;
+    }
+  }
+  // Rational derivatives, The NURBS Book A4.4.
+  Point3 s[3][3];
+  for (int k = 0; k <= d; ++k) {
+    for (int l = 0; k + l <= d; ++l) {
+      Point3 v2 = a[k][l].head<3>();
+      for (int j = 1; j <= l; ++j) v2 -= binomial(l, j) * a[0][j][3] * s[k][l - j];
+      for (int i = 1; i <= k; ++i) {
+        v2 -= binomial(k, i) * a[i][0][3] * s[k - i][l];
+        Point3 v3 = Point3::Zero();
+        for (int j = 1; j <= l; ++j) v3 += binomial(l, j) * a[i][j][3] * s[k - i][l - j];
+        v2 -= binomial(k, i) * v3;
+      }
+      s[k][l] = v2 / a[0][0][3];
+    }
+  }
+  SurfaceDerivatives out;
+  out.s = s[0][0];
+  if (d >= 1) {
+    out.su = s[1][0];
+    out.sv = s[0][1];
+  }
+  if (d >= 2) {
+    out.suu = s[2][0];
+    out.suv = s[1][1];
+    out.svv = s[0][2];
+  }
+  return out;
+}
+
+Point3 normal(const Surface& surface, double u, double v) {
+  const SurfaceDerivatives d = derivatives(surface, u, v, 1);
+  const Point3 n = d.su.cross(d.sv);
+  const double len = n.norm();
+  return len > 0.0 ? Point3(n / len) : Point3::Zero();
+}
+
+Curvature curvature(const Surface& surface, double u, double v) {
+  const SurfaceDerivatives d = derivatives(surface, u, v, 2);
+  const Point3 n_raw = d.su.cross(d.sv);
+  Curvature c;
+  const double len = n_raw.norm();
+  if (len == 0.0) return c;
+  const Point3 n = n_raw / len;
+  const double E = d.su.dot(d.su), F = d.su.dot(d.sv), G = d.sv.dot(d.sv);
+  const double L = d.suu.dot(n), M = d.suv.dot(n), N = d.svv.dot(n);
+  const double det = E * G - F * F;
+  c.gaussian = (L * N - M * M) / det;
+  c.mean = (E * N - 2.0 * F * M + G * L) / (2.0 * det);
+  const double disc = std::sqrt(std::max(0.0, c.mean * c.mean - c.gaussian));
+  c.k1 = c.mean + disc;
+  c.k2 = c.mean - disc;
+  return c;
+}
+
+double curvature(const Curve& curve, double u) {
+  const auto d = derivatives(curve, u, 2);
+  const double speed = d[1].norm();
+  if (speed == 0.0) return 0.0;
+  return d[1].cross(d[2]).norm() / (speed * speed * speed);
+}
+
+}  // namespace hullopt::nurbs

@@ -1,0 +1,109 @@
+#include "hullopt/nurbs/project.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "hullopt/nurbs/evaluate.hpp"
+
+namespace hullopt::nurbs {
+namespace {
+
+// Samples per knot span for the coarse search that picks Newton's start point.
+constexpr int kSamplesPerSpan = 6;
+
+std::vector<double> sample_params(const std::vector<double>& knots, int degree) {
+  std::vector<double> out;
+  const size_t p = static_cast<size_t>(degree);
+  for (size_t i = p; i + 1 < knots.size() - p; ++i) {
+    if (knots[i + 1] <= knots[i]) continue;
+    for (int s = 0; s < kSamplesPerSpan; ++s)
+      out.push_back(knots[i] + (knots[i + 1] - knots[i]) * s / kSamplesPerSpan);
+  }
+  out.push_back(knots[knots.size() - 1 - p]);
+  return out;
+}
+
+}  // namespace
+
+SurfaceProjection project(const Surface& surface, const Point3& p, double tolerance) {
+  const auto us = sample_params(surface.knots_u, surface.degree_u);
+  const auto vs = sample_params(surface.knots_v, surface.degree_v);
+  // Keep a few best starts: Newton from the nearest sample can land in a local minimum.
+  struct Start {
+    double d2, u, v;
+  };
+  std::vector<Start> starts;
+  for (double u : us)
+    for (double v : vs) starts.push_back({(point(surface, u, v) - p).squaredNorm(), u, v});
+  const size_t keep = std::min<size_t>(4, starts.size());
+  std::partial_sort(starts.begin(), starts.begin() + static_cast<long>(keep), starts.end(),
+                    [](const Start& a, const Start& b) { return a.d2 < b.d2; });
+
+  const double u0 = surface.u_min(), u1 = surface.u_max();
+  const double v0 = surface.v_min(), v1 = surface.v_max();
+  SurfaceProjection best;
+  best.distance = std::numeric_limits<double>::infinity();
+  for (size_t s = 0; s < keep; ++s) {
+    double u = starts[s].u, v = starts[s].v;
+    for (int iter = 0; iter < 50; ++iter) {
+      const SurfaceDerivatives d = derivatives(surface, u, v, 2);
+      const Point3 r = d.s - p;
+      const double f = r.dot(d.su), g = r.dot(d.sv);
+      const double a11 = d.su.squaredNorm() + r.dot(d.suu);
+      const double a12 = d.su.dot(d.sv) + r.dot(d.suv);
+      const double a22 = d.sv.squaredNorm() + r.dot(d.svv);
+      const double det = a11 * a22 - a12 * a12;
+      double du, dv;
+      if (std::abs(det) > 1e-300 && a11 > 0.0 && det > 0.0) {
+        du = -(a22 * f - a12 * g) / det;
+        dv = -(a11 * g - a12 * f) / det;
+      } else {
+        // Not locally convex: a gradient step scaled by the metric.
+        du = -f / std::max(d.su.squaredNorm(), 1e-300);
+        dv = -g / std::max(d.sv.squaredNorm(), 1e-300);
+      }
+      const double un = std::clamp(u + du, u0, u1);
+      const double vn = std::clamp(v + dv, v0, v1);
+      const double step = (d.su * (un - u) + d.sv * (vn - v)).norm();
+      u = un;
+      v = vn;
+      if (step <= tolerance) break;
+    }
+    const Point3 q = point(surface, u, v);
+    const double dist = (q - p).norm();
+    if (dist < best.distance) best = {u, v, q, dist};
+  }
+  return best;
+}
+
+CurveProjection project(const Curve& curve, const Point3& p, double tolerance) {
+  const auto us = sample_params(curve.knots, curve.degree);
+  std::vector<std::pair<double, double>> starts;
+  for (double u : us) starts.emplace_back((point(curve, u) - p).squaredNorm(), u);
+  const size_t keep = std::min<size_t>(3, starts.size());
+  std::partial_sort(starts.begin(), starts.begin() + static_cast<long>(keep), starts.end());
+  const double u0 = curve.first_param(), u1 = curve.last_param();
+  CurveProjection best;
+  best.distance = std::numeric_limits<double>::infinity();
+  for (size_t s = 0; s < keep; ++s) {
+    double u = starts[s].second;
+    for (int iter = 0; iter < 50; ++iter) {
+      const auto d = derivatives(curve, u, 2);
+      const Point3 r = d[0] - p;
+      const double f = r.dot(d[1]);
+      double fp = d[1].squaredNorm() + r.dot(d[2]);
+      if (fp <= 0.0) fp = std::max(d[1].squaredNorm(), 1e-300);
+      const double un = std::clamp(u - f / fp, u0, u1);
+      const double step = d[1].norm() * std::abs(un - u);
+      u = un;
+      if (step <= tolerance) break;
+    }
+    const Point3 q = point(curve, u);
+    const double dist = (q - p).norm();
+    if (dist < best.distance) best = {u, q, dist};
+  }
+  return best;
+}
+
+}  // namespace hullopt::nurbs

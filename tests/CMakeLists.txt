@@ -1,0 +1,19 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# hullopt_test(NAME SOURCES... LIBS ...): one GoogleTest executable, discovered by ctest.
+function(hullopt_test name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;LIBS;LABELS" ${ARGN})
+  add_executable(${name} ${ARG_SOURCES})
+  target_link_libraries(${name} PRIVATE ${ARG_LIBS} hullopt_warnings GTest::gtest_main GTest::gmock)
+  target_compile_definitions(${name} PRIVATE
+    HULLOPT_SHARED_DIR="${HULLOPT_SHARED_DIR}" HULLOPT_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    HULLOPT_BINARY_DIR="${PROJECT_BINARY_DIR}")
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "${ARG_LABELS}")
+endfunction()
+
+foreach(module nurbs iges gridgen rans selfprop zigzag optimizer app)
+  if(EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/${module}/CMakeLists.txt")
+    add_subdirectory(${module})
+  endif()
+endforeach()
