@@ -1,4 +1,5 @@
 hullopt_module(nurbs
   SOURCES
-    src/bspline.cpp src/evaluate.cpp src/project.cpp src/trim.cpp
+    src/bspline.cpp src/evaluate.cpp src/project.cpp src/trim.cpp src/modify.cpp src/fit.cpp
+    src/measure.cpp src/tessellate.cpp src/intersect.cpp
   PUBLIC_DEPS Eigen3::Eigen)

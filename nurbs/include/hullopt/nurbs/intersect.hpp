@@ -1,0 +1,29 @@
+// Plane–surface intersection: section curves of trimmed patches.
+#pragma once
+
+#include <vector>
+
+#include "hullopt/nurbs/trim.hpp"
+
+namespace hullopt::nurbs {
+
+struct Plane {
+  Point3 origin;
+  Point3 normal;  // need not be unit length
+};
+
+// One connected piece of the intersection, as points lying on both the surface and the plane
+// (to round-off), with the surface normal (su x sv, unit) at each point.
+struct SectionPolyline {
+  std::vector<Point3> points;
+  std::vector<Point3> normals;
+  std::vector<Point2> uv;
+  bool closed = false;
+};
+
+// Marching squares on a parameter grid of `resolution` cells per knot span and direction,
+// with every crossing solved onto the plane along the cell edge; pieces outside the trim are
+// dropped. The chord error between points shrinks as resolution².
+std::vector<SectionPolyline> plane_section(const Patch& patch, const Plane& plane, int resolution = 8);
+
+}  // namespace hullopt::nurbs

@@ -1,0 +1,150 @@
+#include "hullopt/nurbs/intersect.hpp"
+
+#include <cmath>
+#include <map>
+#include <utility>
+
+#include "hullopt/nurbs/evaluate.hpp"
+
+namespace hullopt::nurbs {
+namespace {
+
+std::vector<double> grid_params(const std::vector<double>& knots, int degree, int resolution) {
+  std::vector<double> out;
+  const auto p = static_cast<size_t>(degree);
+  for (size_t i = p; i + 1 < knots.size() - p; ++i) {
+    if (knots[i + 1] <= knots[i]) continue;
+    for (int k = 0; k < resolution; ++k) out.push_back(knots[i] + (knots[i + 1] - knots[i]) * k / resolution);
+  }
+  out.push_back(knots[knots.size() - 1 - p]);
+  return out;
+}
+
+struct Crossing {
+  Point3 point, normal;
+  Point2 uv;
+};
+
+}  // namespace
+
+std::vector<SectionPolyline> plane_section(const Patch& patch, const Plane& plane, int resolution) {
+  const Surface& s = patch.surface;
+  const Point3 n = plane.normal.normalized();
+  const auto us = grid_params(s.knots_u, s.degree_u, resolution);
+  const auto vs = grid_params(s.knots_v, s.degree_v, resolution);
+  const size_t nu = us.size(), nv = vs.size();
+  std::vector<double> f(nu * nv);
+  for (size_t i = 0; i < nu; ++i)
+    for (size_t j = 0; j < nv; ++j) {
+      double d = (point(s, us[i], vs[j]) - plane.origin).dot(n);
+      if (d == 0.0) d = 1e-300;  // nudge exact zeros so every crossing is a sign change
+      f[i * nv + j] = d;
+    }
+  const auto polygons = trim_polygons(patch);
+  const auto dist = [&](double u, double v) { return (point(s, u, v) - plane.origin).dot(n); };
+
+  // Crossings on grid edges, keyed by edge: (i, j, 0) along u from (i,j), (i, j, 1) along v.
+  std::map<std::tuple<size_t, size_t, int>, int> edge_id;
+  std::vector<Crossing> crossings;
+  const auto crossing_on = [&](size_t i, size_t j, int dir) -> int {
+    const auto key = std::make_tuple(i, j, dir);
+    if (auto it = edge_id.find(key); it != edge_id.end()) return it->second;
+    double a = 0.0, b = 1.0;
+    const double u0 = us[i], v0 = vs[j];
+    const double u1 = dir == 0 ? us[i + 1] : u0, v1 = dir == 0 ? v0 : vs[j + 1];
+    double fa = f[i * nv + j], fb = dir == 0 ? f[(i + 1) * nv + j] : f[i * nv + j + 1];
+    // Illinois-modified regula falsi along the edge: exact points on the plane.
+    int side = 0;
+    double t = 0.5;
+    for (int iter = 0; iter < 60; ++iter) {
+      t = (a * fb - b * fa) / (fb - fa);
+      const double ft = dist(u0 + (u1 - u0) * t, v0 + (v1 - v0) * t);
+      if (std::abs(ft) < 1e-15 || b - a < 1e-15) break;
+      if ((ft > 0) == (fb > 0)) {
+        b = t;
+        fb = ft;
+        if (side == -1) fa *= 0.5;
+        side = -1;
+      } else {
+        a = t;
+        fa = ft;
+        if (side == 1) fb *= 0.5;
+        side = 1;
+      }
+    }
+    const double u = u0 + (u1 - u0) * t, v = v0 + (v1 - v0) * t;
+    const auto d = derivatives(s, u, v, 1);
+    const Point3 nn = d.su.cross(d.sv);
+    crossings.push_back({d.s, nn.norm() > 0 ? Point3(nn.normalized()) : Point3::Zero(), {u, v}});
+    const int id = static_cast<int>(crossings.size()) - 1;
+    edge_id.emplace(key, id);
+    return id;
+  };
+
+  // Segments per cell (marching squares; saddles resolved by the cell-centre value).
+  std::vector<std::pair<int, int>> segments;
+  for (size_t i = 0; i + 1 < nu; ++i)
+    for (size_t j = 0; j + 1 < nv; ++j) {
+      const double c00 = f[i * nv + j], c10 = f[(i + 1) * nv + j];
+      const double c11 = f[(i + 1) * nv + j + 1], c01 = f[i * nv + j + 1];
+      std::vector<int> ids;  // edges in order: bottom (v=j), right (u=i+1), top (v=j+1), left (u=i)
+      if ((c00 > 0) != (c10 > 0)) ids.push_back(crossing_on(i, j, 0));
+      if ((c10 > 0) != (c11 > 0)) ids.push_back(crossing_on(i + 1, j, 1));
+      if ((c01 > 0) != (c11 > 0)) ids.push_back(crossing_on(i, j + 1, 0));
+      if ((c00 > 0) != (c01 > 0)) ids.push_back(crossing_on(i, j, 1));
+      if (ids.size() == 2) {
+        segments.emplace_back(ids[0], ids[1]);
+      } else if (ids.size() == 4) {
+        const double centre = dist(0.5 * (us[i] + us[i + 1]), 0.5 * (vs[j] + vs[j + 1]));
+        if ((centre > 0) == (c00 > 0)) {
+          segments.emplace_back(ids[0], ids[1]);
+          segments.emplace_back(ids[2], ids[3]);
+        } else {
+          segments.emplace_back(ids[0], ids[3]);
+          segments.emplace_back(ids[1], ids[2]);
+        }
+      }
+    }
+
+  // Drop segments outside the trim, then chain the rest through shared crossings.
+  std::vector<std::vector<int>> links(crossings.size());
+  for (const auto& [a, b] : segments) {
+    const Point2 mid = 0.5 * (crossings[static_cast<size_t>(a)].uv + crossings[static_cast<size_t>(b)].uv);
+    if (!inside_trim(polygons, mid)) continue;
+    links[static_cast<size_t>(a)].push_back(b);
+    links[static_cast<size_t>(b)].push_back(a);
+  }
+  std::vector<bool> used(crossings.size(), false);
+  std::vector<SectionPolyline> out;
+  const auto walk = [&](int start) {
+    SectionPolyline pl;
+    int prev = -1, cur = start;
+    while (cur >= 0 && !used[static_cast<size_t>(cur)]) {
+      used[static_cast<size_t>(cur)] = true;
+      const Crossing& c = crossings[static_cast<size_t>(cur)];
+      pl.points.push_back(c.point);
+      pl.normals.push_back(c.normal);
+      pl.uv.push_back(c.uv);
+      int next = -1;
+      for (int l : links[static_cast<size_t>(cur)])
+        if (l != prev && !used[static_cast<size_t>(l)]) {
+          next = l;
+          break;
+        }
+      if (next < 0)
+        for (int l : links[static_cast<size_t>(cur)])
+          if (l == start && l != prev && pl.points.size() > 2) pl.closed = true;
+      prev = cur;
+      cur = next;
+    }
+    if (pl.points.size() >= 2) out.push_back(std::move(pl));
+  };
+  // Open chains first (start at ends), then closed loops.
+  for (size_t k = 0; k < crossings.size(); ++k)
+    if (!used[k] && links[k].size() == 1) walk(static_cast<int>(k));
+  for (size_t k = 0; k < crossings.size(); ++k)
+    if (!used[k] && !links[k].empty()) walk(static_cast<int>(k));
+  return out;
+}
+
+}  // namespace hullopt::nurbs
