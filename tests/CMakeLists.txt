@@ -12,7 +12,9 @@ function(hullopt_test name)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "${ARG_LABELS}")
 endfunction()
 
-foreach(module nurbs iges gridgen rans selfprop zigzag optimizer app)
+set(HULLOPT_TEST_MODULES "nurbs;iges;gridgen;rans;selfprop;zigzag;optimizer;app" CACHE STRING
+    "Modules whose tests are built (all by default)")
+foreach(module ${HULLOPT_TEST_MODULES})
   if(EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/${module}/CMakeLists.txt")
     add_subdirectory(${module})
   endif()

@@ -1,5 +1,6 @@
 #include "hullopt/nurbs/intersect.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <map>
 #include <utility>
@@ -27,7 +28,8 @@ struct Crossing {
 
 }  // namespace
 
-std::vector<SectionPolyline> plane_section(const Patch& patch, const Plane& plane, int resolution) {
+std::vector<SectionPolyline> plane_section(const Patch& patch, const Plane& plane, int resolution,
+                                           double refine_tolerance) {
   const Surface& s = patch.surface;
   const Point3 n = plane.normal.normalized();
   const auto us = grid_params(s.knots_u, s.degree_u, resolution);
@@ -144,6 +146,68 @@ std::vector<SectionPolyline> plane_section(const Patch& patch, const Plane& plan
     if (!used[k] && links[k].size() == 1) walk(static_cast<int>(k));
   for (size_t k = 0; k < crossings.size(); ++k)
     if (!used[k] && !links[k].empty()) walk(static_cast<int>(k));
+
+  // Refine: insert points at parameter midpoints, solved back onto the plane by Newton in the
+  // direction of the distance gradient, until every chord deviates less than the tolerance.
+  const double size = [&] {
+    Point3 lo = s.poles.front(), hi = s.poles.front();
+    for (const Point3& q : s.poles) {
+      lo = lo.cwiseMin(q);
+      hi = hi.cwiseMax(q);
+    }
+    return (hi - lo).norm();
+  }();
+  const double tol = refine_tolerance * size;
+  const auto onto_plane = [&](Point2 uv, Crossing& c) {
+    for (int it = 0; it < 20; ++it) {
+      const auto d = derivatives(s, uv.x(), uv.y(), 1);
+      const double dist_to_plane = (d.s - plane.origin).dot(n);
+      const Point2 g(d.su.dot(n), d.sv.dot(n));
+      if (g.squaredNorm() == 0.0) return false;
+      uv -= dist_to_plane * g / g.squaredNorm();
+      uv.x() = std::clamp(uv.x(), s.u_min(), s.u_max());
+      uv.y() = std::clamp(uv.y(), s.v_min(), s.v_max());
+      if (std::abs(dist_to_plane) < 1e-15 * size) break;
+    }
+    const auto d = derivatives(s, uv.x(), uv.y(), 1);
+    const Point3 nn = d.su.cross(d.sv);
+    c = {d.s, nn.norm() > 0 ? Point3(nn.normalized()) : Point3::Zero(), uv};
+    return std::abs((d.s - plane.origin).dot(n)) < 1e-9 * size;
+  };
+  if (refine_tolerance > 0.0)
+    for (SectionPolyline& pl : out) {
+      std::vector<Crossing> pts;
+      for (size_t k = 0; k < pl.points.size(); ++k) pts.push_back({pl.points[k], pl.normals[k], pl.uv[k]});
+      if (pl.closed) pts.push_back(pts.front());
+      std::vector<Crossing> refined{pts.front()};
+      for (size_t k = 1; k < pts.size(); ++k) {
+        // Depth-first bisection of the segment pts[k-1] -> pts[k].
+        std::vector<std::pair<Crossing, int>> stack{{pts[k], 0}};
+        Crossing a = pts[k - 1];
+        while (!stack.empty()) {
+          auto [b, depth] = stack.back();
+          Crossing m;
+          if (depth < 12 && onto_plane(0.5 * (a.uv + b.uv), m) &&
+              (m.point - 0.5 * (a.point + b.point)).norm() > tol) {
+            stack.back().second = depth + 1;
+            stack.emplace_back(m, depth + 1);
+            continue;
+          }
+          refined.push_back(b);
+          a = b;
+          stack.pop_back();
+        }
+      }
+      if (pl.closed) refined.pop_back();
+      pl.points.clear();
+      pl.normals.clear();
+      pl.uv.clear();
+      for (const Crossing& c : refined) {
+        pl.points.push_back(c.point);
+        pl.normals.push_back(c.normal);
+        pl.uv.push_back(c.uv);
+      }
+    }
   return out;
 }
 

@@ -1,1 +1,2 @@
 hullopt_test(test_nurbs_kernel SOURCES test_kernel.cpp LIBS hullopt::nurbs LABELS nurbs)
+hullopt_test(test_nurbs_hydrostatics SOURCES test_hydrostatics.cpp LIBS hullopt::nurbs LABELS nurbs)

@@ -43,3 +43,38 @@ struct Hydrostatics {
 };
 
 }  // namespace hullopt::nurbs
+
+namespace hullopt::nurbs {
+
+struct HydrostaticsOptions {
+  int gauss_points = 6;    // Gauss–Legendre points per direction in a quadrature cell
+  int max_depth = 7;       // bisection levels for cells cut by a trim or the waterline
+  int section_resolution = 12;  // marching-squares cells per knot span for sections
+  double pmb_tolerance = 1e-3;  // A/A_M >= 1 - tolerance counts as parallel middle body
+};
+
+// Volume integrals by the divergence theorem over the oriented, trimmed patches clipped at
+// z = 0 (the waterplane and the centreplane contribute nothing to the fluxes used).
+Hydrostatics hydrostatics(const HullSurface& hull, const HydrostaticsOptions& options = {});
+
+// Surface integrals over the underwater hull between x_from and x_to (both sides).
+struct HullIntegrals {
+  double area = 0.0;        // wetted surface
+  double volume = 0.0;      // ∫ z n_z dA
+  double moment_x = 0.0;    // ∫ x dV
+  double moment_z = 0.0;    // ∫ z dV
+  double waterplane = 0.0;  // -∫ n_z dA
+  double waterplane_moment_x = 0.0;
+  double max_half_breadth = 0.0;
+};
+HullIntegrals integrate(const HullSurface& hull, double x_from, double x_to, const HydrostaticsOptions& options = {});
+
+// Sectional area A(x) of the underwater hull, both sides; chords of the section polygon deviate
+// from the curve by at most chord_tolerance x the patch size.
+double sectional_area(const HullSurface& hull, double x, int resolution = 12, double chord_tolerance = 1e-9);
+
+// Section (x = const, or waterline z = const) as polylines of the starboard side, in the ship frame.
+std::vector<std::vector<Point3>> section_curves(const HullSurface& hull, double x, int resolution = 12);
+std::vector<std::vector<Point3>> waterline_curves(const HullSurface& hull, double z, int resolution = 12);
+
+}  // namespace hullopt::nurbs

@@ -23,7 +23,9 @@ struct SectionPolyline {
 
 // Marching squares on a parameter grid of `resolution` cells per knot span and direction,
 // with every crossing solved onto the plane along the cell edge; pieces outside the trim are
-// dropped. The chord error between points shrinks as resolution².
-std::vector<SectionPolyline> plane_section(const Patch& patch, const Plane& plane, int resolution = 8);
+// dropped. Chords are then bisected (new points solved onto the plane) until no chord deviates
+// from the curve by more than refine_tolerance x the patch size (0: no refinement).
+std::vector<SectionPolyline> plane_section(const Patch& patch, const Plane& plane, int resolution = 8,
+                                           double refine_tolerance = 0.0);
 
 }  // namespace hullopt::nurbs

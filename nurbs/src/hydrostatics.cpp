@@ -1,0 +1,251 @@
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "hullopt/nurbs/evaluate.hpp"
+#include "hullopt/nurbs/hull.hpp"
+#include "hullopt/nurbs/intersect.hpp"
+#include "hullopt/nurbs/measure.hpp"
+
+namespace hullopt::nurbs {
+namespace {
+
+struct Region {
+  double x_from, x_to;
+};
+
+// Membership of a parameter point: inside the trim, below the waterline, within [x_from, x_to].
+struct Domain {
+  const Surface& s;
+  const std::vector<TrimPolygon>& trims;
+  Region region;
+  bool contains(double u, double v, const Point3& p) const {
+    return p.z() <= 0.0 && p.x() >= region.x_from && p.x() <= region.x_to && inside_trim(trims, {u, v});
+  }
+};
+
+void accumulate(const Domain& dom, double u0, double u1, double v0, double v1, int depth,
+                const HydrostaticsOptions& opt, HullIntegrals& out) {
+  // Classify the cell by a 3 x 3 sample; uniform cells are integrated whole.
+  int in = 0, total = 0;
+  for (int a = 0; a <= 2; ++a)
+    for (int b = 0; b <= 2; ++b) {
+      const double u = u0 + (u1 - u0) * a / 2.0, v = v0 + (v1 - v0) * b / 2.0;
+      in += dom.contains(u, v, point(dom.s, u, v)) ? 1 : 0;
+      ++total;
+    }
+  const bool uniform = in == 0 || in == total;
+  // Trim polygon vertices inside the cell make it non-uniform whatever the samples say.
+  bool trim_inside = false;
+  if (uniform)
+    for (const TrimPolygon& poly : dom.trims) {
+      for (const Point2& q : poly.points)
+        if (q.x() > u0 && q.x() < u1 && q.y() > v0 && q.y() < v1) {
+          trim_inside = true;
+          break;
+        }
+      if (trim_inside) break;
+    }
+  if (uniform && !trim_inside && in == 0 && depth > 0) return;
+  if ((!uniform || trim_inside) && depth < opt.max_depth) {
+    const double um = 0.5 * (u0 + u1), vm = 0.5 * (v0 + v1);
+    accumulate(dom, u0, um, v0, vm, depth + 1, opt, out);
+    accumulate(dom, um, u1, v0, vm, depth + 1, opt, out);
+    accumulate(dom, u0, um, vm, v1, depth + 1, opt, out);
+    accumulate(dom, um, u1, vm, v1, depth + 1, opt, out);
+    return;
+  }
+  const GaussRule& g = gauss_legendre(opt.gauss_points);
+  const double hu = 0.5 * (u1 - u0), hv = 0.5 * (v1 - v0);
+  const bool check_each = !uniform || trim_inside || depth == 0;
+  for (size_t a = 0; a < g.nodes.size(); ++a)
+    for (size_t b = 0; b < g.nodes.size(); ++b) {
+      const double u = u0 + hu * (1.0 + g.nodes[a]), v = v0 + hv * (1.0 + g.nodes[b]);
+      const SurfaceDerivatives d = derivatives(dom.s, u, v, 1);
+      if (check_each && !dom.contains(u, v, d.s)) continue;
+      const double w = g.weights[a] * g.weights[b] * hu * hv;
+      const Point3 n = d.su.cross(d.sv);  // outward, |n| = dA / (du dv)
+      const Point3& p = d.s;
+      out.area += w * n.norm();
+      out.volume += w * p.z() * n.z();
+      out.moment_x += w * p.x() * p.z() * n.z();
+      out.moment_z += w * 0.5 * p.z() * p.z() * n.z();
+      out.waterplane -= w * n.z();
+      out.waterplane_moment_x -= w * p.x() * n.z();
+      out.max_half_breadth = std::max(out.max_half_breadth, std::abs(p.y()));
+    }
+}
+
+// Largest |y| below the waterline inside the trim: grid search, then a shrinking pattern search.
+double max_half_breadth(const HullSurface& hull) {
+  double best = 0.0;
+  for (const Patch& patch : hull.patches) {
+    const Surface& s = patch.surface;
+    const auto trims = trim_polygons(patch);
+    const auto value = [&](double u, double v) {
+      if (u < s.u_min() || u > s.u_max() || v < s.v_min() || v > s.v_max() || !inside_trim(trims, {u, v})) return -1.0;
+      const Point3 p = point(s, u, v);
+      return p.z() <= 0.0 ? std::abs(p.y()) : -1.0;
+    };
+    constexpr int n = 40;
+    double bu = 0, bv = 0, bval = -1.0;
+    for (int a = 0; a <= n; ++a)
+      for (int b = 0; b <= n; ++b) {
+        const double u = s.u_min() + (s.u_max() - s.u_min()) * a / n, v = s.v_min() + (s.v_max() - s.v_min()) * b / n;
+        const double f = value(u, v);
+        if (f > bval) {
+          bval = f;
+          bu = u;
+          bv = v;
+        }
+      }
+    if (bval < 0) continue;
+    double hu = (s.u_max() - s.u_min()) / n, hv = (s.v_max() - s.v_min()) / n;
+    for (int it = 0; it < 200 && (hu > 1e-13 || hv > 1e-13); ++it) {
+      bool moved = false;
+      for (const auto& [du, dv] : {std::pair{hu, 0.0}, {-hu, 0.0}, {0.0, hv}, {0.0, -hv}}) {
+        const double f = value(bu + du, bv + dv);
+        if (f > bval) {
+          bval = f;
+          bu += du;
+          bv += dv;
+          moved = true;
+        }
+      }
+      if (!moved) {
+        hu *= 0.5;
+        hv *= 0.5;
+      }
+    }
+    best = std::max(best, bval);
+  }
+  return best;
+}
+
+}  // namespace
+
+HullIntegrals integrate(const HullSurface& hull, double x_from, double x_to, const HydrostaticsOptions& opt) {
+  HullIntegrals total;
+  for (const Patch& patch : hull.patches) {
+    const Surface& s = patch.surface;
+    const auto trims = trim_polygons(patch);
+    const Domain dom{s, trims, {x_from, x_to}};
+    const auto pu = static_cast<size_t>(s.degree_u), pv = static_cast<size_t>(s.degree_v);
+    for (size_t i = pu; i + 1 < s.knots_u.size() - pu; ++i) {
+      if (s.knots_u[i + 1] <= s.knots_u[i]) continue;
+      for (size_t j = pv; j + 1 < s.knots_v.size() - pv; ++j) {
+        if (s.knots_v[j + 1] <= s.knots_v[j]) continue;
+        // Two sub-cells per span and direction resolve the Gauss rule on long spans.
+        for (int a = 0; a < 2; ++a)
+          for (int b = 0; b < 2; ++b) {
+            const double du = (s.knots_u[i + 1] - s.knots_u[i]) / 2, dv = (s.knots_v[j + 1] - s.knots_v[j]) / 2;
+            accumulate(dom, s.knots_u[i] + a * du, s.knots_u[i] + (a + 1) * du, s.knots_v[j] + b * dv,
+                       s.knots_v[j] + (b + 1) * dv, 0, opt, total);
+          }
+      }
+    }
+  }
+  if (hull.half_body) {
+    for (double* v : {&total.area, &total.volume, &total.moment_x, &total.moment_z, &total.waterplane,
+                      &total.waterplane_moment_x})
+      *v *= 2.0;
+  }
+  return total;
+}
+
+std::vector<std::vector<Point3>> section_curves(const HullSurface& hull, double x, int resolution) {
+  std::vector<std::vector<Point3>> out;
+  for (const Patch& p : hull.patches)
+    for (auto& pl : plane_section(p, {{x, 0, 0}, {1, 0, 0}}, resolution)) out.push_back(std::move(pl.points));
+  return out;
+}
+
+std::vector<std::vector<Point3>> waterline_curves(const HullSurface& hull, double z, int resolution) {
+  std::vector<std::vector<Point3>> out;
+  for (const Patch& p : hull.patches)
+    for (auto& pl : plane_section(p, {{0, 0, z}, {0, 0, 1}}, resolution)) out.push_back(std::move(pl.points));
+  return out;
+}
+
+double sectional_area(const HullSurface& hull, double x, int resolution, double chord_tolerance) {
+  // Green's theorem in the section plane: A = ∮ y n_y ds over the outward-oriented contour; the
+  // centreplane (y = 0) and the waterline (n_y = 0) add nothing, so the hull contour suffices.
+  double area = 0.0;
+  for (const Patch& p : hull.patches)
+    for (const SectionPolyline& pl : plane_section(p, {{x, 0, 0}, {1, 0, 0}}, resolution, chord_tolerance))
+      for (size_t k = 1; k < pl.points.size(); ++k) {
+        Point3 a = pl.points[k - 1], b = pl.points[k];
+        if (a.z() > 0 && b.z() > 0) continue;
+        if (a.z() > 0 || b.z() > 0) {  // clip at the waterline
+          const double t = a.z() / (a.z() - b.z());
+          const Point3 c = a + t * (b - a);
+          (a.z() > 0 ? a : b) = c;
+        }
+        const double dy = b.y() - a.y(), dz = b.z() - a.z();
+        // In-plane normal of the segment, oriented like the surface normal.
+        Point3 m(0.0, dz, -dy);
+        const Point3 n = pl.normals[k - 1] + pl.normals[k];
+        if (m.dot(n) < 0) m = -m;
+        area += 0.5 * (a.y() + b.y()) * m.y();
+      }
+  return hull.half_body ? 2.0 * area : area;
+}
+
+Hydrostatics hydrostatics(const HullSurface& hull, const HydrostaticsOptions& opt) {
+  constexpr double inf = std::numeric_limits<double>::infinity();
+  const double L = hull.lpp, mid = 0.5 * L;
+  const HullIntegrals all = integrate(hull, -inf, inf, opt);
+  const HullIntegrals aft = integrate(hull, mid, inf, opt);
+  const HullIntegrals fwd = integrate(hull, -inf, mid, opt);
+  Hydrostatics h;
+  h.lpp = L;
+  h.draft = hull.draft;
+  h.patches = static_cast<int>(hull.patches.size());
+  h.volume = all.volume;
+  h.wetted_surface = all.area;
+  h.lcb = all.moment_x / all.volume;
+  h.kb = hull.draft + all.moment_z / all.volume;
+  h.beam = 2.0 * max_half_breadth(hull);  // symmetric hull: beam = twice the starboard half-breadth
+  h.waterplane_area = all.waterplane;
+  h.lcf = all.waterplane_moment_x / all.waterplane;
+  h.midship_area = sectional_area(hull, mid, opt.section_resolution);
+  const double T = hull.draft, B = h.beam;
+  h.cb = h.volume / (L * B * T);
+  h.cm = h.midship_area / (B * T);
+  h.cp = h.volume / (h.midship_area * L);
+  h.cwp = h.waterplane_area / (L * B);
+  h.cp_aft = aft.volume / (h.midship_area * mid);
+  h.cp_fwd = fwd.volume / (h.midship_area * mid);
+  h.cwp_aft = aft.waterplane / (mid * B);
+  h.cwp_fwd = fwd.waterplane / (mid * B);
+  // Parallel middle body: bisection on A(x)/A_M = 1 - tol from midship outwards.
+  const auto full = [&](double x) {
+    // A coarser chord tolerance suffices to compare against 1 - pmb_tolerance.
+    return sectional_area(hull, x, opt.section_resolution, 1e-6) >= (1.0 - opt.pmb_tolerance) * h.midship_area;
+  };
+  const auto edge = [&](double outer) {
+    if (!full(mid)) return mid;
+    double a = mid, b = outer;
+    // March first so a bisection does not jump over a dip in A(x).
+    for (int k = 1; k <= 40; ++k) {
+      const double x = mid + (outer - mid) * k / 40.0;
+      if (!full(x)) {
+        b = x;
+        break;
+      }
+      a = x;
+    }
+    for (int it = 0; it < 30; ++it) {
+      const double m = 0.5 * (a + b);
+      (full(m) ? a : b) = m;
+    }
+    return 0.5 * (a + b);
+  };
+  h.pmb_x_fwd = edge(0.0);
+  h.pmb_x_aft = edge(L);
+  h.pmb_fraction_fwd = (mid - h.pmb_x_fwd) / mid;
+  h.pmb_fraction_aft = (h.pmb_x_aft - mid) / mid;
+  return h;
+}
+
+}  // namespace hullopt::nurbs
