@@ -8,7 +8,8 @@ namespace hullopt::nurbs {
 namespace {
 
 void validate_knots(const std::vector<double>& knots, int degree, int count, const char* what) {
-  if (degree < 1) throw std::invalid_argument(std::string(what) + ": degree must be >= 1");
+  if (degree < 1 || degree > 25)
+    throw std::invalid_argument(std::string(what) + ": degree " + std::to_string(degree) + " outside 1..25");
   if (count < degree + 1)
     throw std::invalid_argument(std::string(what) + ": needs at least degree + 1 = " +
                                 std::to_string(degree + 1) + " poles, has " + std::to_string(count));

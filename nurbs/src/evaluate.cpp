@@ -46,60 +46,73 @@ void basis_functions(const std::vector<double>& knots, int degree, int span, dou
   }
 }
 
-void basis_derivatives(const std::vector<double>& knots, int degree, int span, double u, int n,
-                       std::vector<std::vector<double>>& ders) {
+namespace {
+constexpr int kMaxDegree = 25;  // IGES allows up to degree 25 (OCCT's limit as well)
+}  // namespace
+
+// The NURBS Book A2.3 on stack storage: out[k * (degree + 1) + j] = d^k N_{span-degree+j}/du^k.
+void basis_derivatives_into(const std::vector<double>& knots, int degree, int span, double u, int n, double* out) {
   const int p = degree;
-  std::vector<std::vector<double>> ndu(static_cast<size_t>(p + 1), std::vector<double>(static_cast<size_t>(p + 1)));
-  std::vector<double> left(static_cast<size_t>(p + 1)), right(static_cast<size_t>(p + 1));
+  double ndu[kMaxDegree + 1][kMaxDegree + 1];
+  double left[kMaxDegree + 1], right[kMaxDegree + 1];
+  double a[2][kMaxDegree + 1];
   const auto K = [&](int i) { return knots[static_cast<size_t>(i)]; };
-  const auto at = [](std::vector<std::vector<double>>& m, int i, int j) -> double& {
-    return m[static_cast<size_t>(i)][static_cast<size_t>(j)];
-  };
-  at(ndu, 0, 0) = 1.0;
+  ndu[0][0] = 1.0;
   for (int j = 1; j <= p; ++j) {
-    left[static_cast<size_t>(j)] = u - K(span + 1 - j);
-    right[static_cast<size_t>(j)] = K(span + j) - u;
+    left[j] = u - K(span + 1 - j);
+    right[j] = K(span + j) - u;
     double saved = 0.0;
     for (int r = 0; r < j; ++r) {
-      at(ndu, j, r) = right[static_cast<size_t>(r + 1)] + left[static_cast<size_t>(j - r)];
-      const double temp = at(ndu, r, j - 1) / at(ndu, j, r);
-      at(ndu, r, j) = saved + right[static_cast<size_t>(r + 1)] * temp;
-      saved = left[static_cast<size_t>(j - r)] * temp;
+      ndu[j][r] = right[r + 1] + left[j - r];
+      const double temp = ndu[r][j - 1] / ndu[j][r];
+      ndu[r][j] = saved + right[r + 1] * temp;
+      saved = left[j - r] * temp;
     }
-    at(ndu, j, j) = saved;
+    ndu[j][j] = saved;
   }
-  ders.assign(static_cast<size_t>(n + 1), std::vector<double>(static_cast<size_t>(p + 1), 0.0));
-  for (int j = 0; j <= p; ++j) at(ders, 0, j) = at(ndu, j, p);
-  std::vector<std::vector<double>> a(2, std::vector<double>(static_cast<size_t>(p + 1)));
+  const int w = p + 1;
+  for (int k = 0; k <= n; ++k)
+    for (int j = 0; j <= p; ++j) out[k * w + j] = 0.0;
+  for (int j = 0; j <= p; ++j) out[j] = ndu[j][p];
   for (int r = 0; r <= p; ++r) {
     int s1 = 0, s2 = 1;
-    at(a, 0, 0) = 1.0;
+    a[0][0] = 1.0;
     for (int k = 1; k <= n; ++k) {
       double d = 0.0;
       const int rk = r - k, pk = p - k;
       if (r >= k) {
-        at(a, s2, 0) = at(a, s1, 0) / at(ndu, pk + 1, rk);
-        d = at(a, s2, 0) * at(ndu, rk, pk);
+        a[s2][0] = a[s1][0] / ndu[pk + 1][rk];
+        d = a[s2][0] * ndu[rk][pk];
       }
       const int j1 = rk >= -1 ? 1 : -rk;
       const int j2 = (r - 1 <= pk) ? k - 1 : p - r;
       for (int j = j1; j <= j2; ++j) {
-        at(a, s2, j) = (at(a, s1, j) - at(a, s1, j - 1)) / at(ndu, pk + 1, rk + j);
-        d += at(a, s2, j) * at(ndu, rk + j, pk);
+        a[s2][j] = (a[s1][j] - a[s1][j - 1]) / ndu[pk + 1][rk + j];
+        d += a[s2][j] * ndu[rk + j][pk];
       }
       if (r <= pk) {
-        at(a, s2, k) = -at(a, s1, k - 1) / at(ndu, pk + 1, r);
-        d += at(a, s2, k) * at(ndu, r, pk);
+        a[s2][k] = -a[s1][k - 1] / ndu[pk + 1][r];
+        d += a[s2][k] * ndu[r][pk];
       }
-      at(ders, k, r) = d;
+      out[k * w + r] = d;
       std::swap(s1, s2);
     }
   }
   int factor = p;
   for (int k = 1; k <= n; ++k) {
-    for (int j = 0; j <= p; ++j) at(ders, k, j) *= factor;
+    for (int j = 0; j <= p; ++j) out[k * w + j] *= factor;
     factor *= (p - k);
   }
+}
+
+void basis_derivatives(const std::vector<double>& knots, int degree, int span, double u, int n,
+                       std::vector<std::vector<double>>& ders) {
+  std::vector<double> flat(static_cast<size_t>((n + 1) * (degree + 1)));
+  basis_derivatives_into(knots, degree, span, u, n, flat.data());
+  ders.assign(static_cast<size_t>(n + 1), std::vector<double>(static_cast<size_t>(degree + 1)));
+  for (int k = 0; k <= n; ++k)
+    for (int j = 0; j <= degree; ++j)
+      ders[static_cast<size_t>(k)][static_cast<size_t>(j)] = flat[static_cast<size_t>(k * (degree + 1) + j)];
 }
 
 namespace {
@@ -183,12 +196,12 @@ SurfaceDerivatives derivatives(const Surface& surface, double u, double v, int o
   const int p = surface.degree_u, q = surface.degree_v;
   const int su = find_span(surface.knots_u, p, u);
   const int sv = find_span(surface.knots_v, q, v);
-  std::vector<std::vector<double>> nu, nv;
   const int d = std::clamp(order, 0, 2);
-  basis_derivatives(surface.knots_u, p, su, u, std::min(d, p), nu);
-  basis_derivatives(surface.knots_v, q, sv, v, std::min(d, q), nv);
-  nu.resize(3, std::vector<double>(static_cast<size_t>(p + 1), 0.0));
-  nv.resize(3, std::vector<double>(static_cast<size_t>(q + 1), 0.0));
+  double bu[3 * (kMaxDegree + 1)] = {}, bv[3 * (kMaxDegree + 1)] = {};
+  basis_derivatives_into(surface.knots_u, p, su, u, std::min(d, p), bu);
+  basis_derivatives_into(surface.knots_v, q, sv, v, std::min(d, q), bv);
+  const auto NU = [&](int k, int i) { return k > p ? 0.0 : bu[k * (p + 1) + i]; };
+  const auto NV = [&](int k, int j) { return k > q ? 0.0 : bv[k * (q + 1) + j]; };
   // Homogeneous partial derivatives A(k, l) for k + l <= d.
   Vec4 a[3][3];
   for (auto& row : a)
@@ -202,8 +215,7 @@ SurfaceDerivatives derivatives(const Surface& surface, double u, double v, int o
       pw << w * surface.pole(ii, jj), w;
       for (int k = 0; k <= d; ++k)
         for (int l = 0; k + l <= d; ++l)
-          a[k][l] += nu[static_cast<size_t>(k)][static_cast<size_t>(i)] *
-                     nv[static_cast<size_t>(l)][static_cast<size_t>(j)] * pw;
+          a[k][l] += NU(k, i) * NV(l, j) * pw;
     }
   }
   // Rational derivatives, The NURBS Book A4.4.

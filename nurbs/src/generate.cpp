@@ -1,1 +1,198 @@
-// placeholder
+#include "hullopt/nurbs/generate.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <stdexcept>
+#include <string>
+
+#include "hullopt/nurbs/fit.hpp"
+#include "hullopt/nurbs/measure.hpp"
+
+namespace hullopt::nurbs {
+namespace {
+
+constexpr double pi = std::numbers::pi;
+constexpr double kWaterlineGirth = 0.8;  // girth parameter v of the waterline
+
+double sigmoid(double t) { return 0.5 * (1.0 + std::tanh(t)); }
+
+// ∫₀¹ (1 - ζ^p)^(1/q) dζ: the sectional-area factor of the section family below.
+double section_factor(double p, double q) {
+  const GaussRule& g = gauss_legendre(24);
+  double sum = 0.0;
+  // Substitute ζ = 1 - t² to resolve the steep bilge end.
+  for (size_t k = 0; k < g.nodes.size(); ++k) {
+    const double t = 0.5 * (1.0 + g.nodes[k]);
+    const double zeta = 1.0 - t * t;
+    sum += 0.5 * g.weights[k] * std::pow(std::max(0.0, 1.0 - std::pow(zeta, p)), 1.0 / q) * 2.0 * t;
+  }
+  return sum;
+}
+
+struct Shape {
+  const TankerParameters& P;
+  double L, B, T;
+
+  // Bow profile: x of the stem at height z (ship frame, m), bulb nose ahead of the FP.
+  [[nodiscard]] double bulb(double z) const {
+    const double d = (z / T - P.bulb_height) / 0.28;
+    return std::exp(-d * d);
+  }
+  [[nodiscard]] double bow_end(double z) const {
+    const double zeta = std::clamp(-z / T, 0.0, 1.0);
+    return L * (0.012 * zeta * zeta - P.bulb_length * bulb(z));
+  }
+  // Stern profile: keel heel, cut-up to the boss, aperture, counter over the propeller.
+  [[nodiscard]] double boss(double z) const {
+    const double r = 0.5 * P.propeller_diameter * L;
+    const double d = (z - P.shaft_height * T) / (0.45 * r);
+    return std::exp(-d * d);
+  }
+  [[nodiscard]] double stern_end(double z) const {
+    const double r = 0.5 * P.propeller_diameter * L;
+    const double zs = P.shaft_height * T;
+    const double heel = 0.925, counter = 1.012;
+    const double below = 1.0 - sigmoid((z - (zs - 1.05 * r)) / (0.14 * T));
+    const double above = sigmoid((z - (zs + 1.75 * r)) / (0.12 * T));
+    return L * (P.boss_end + (heel - P.boss_end) * below + (counter - P.boss_end) * above);
+  }
+  // Section exponents (p, q) at x for a stern parameter.
+  [[nodiscard]] std::pair<double, double> exponents(double x, double stern) const {
+    const double n = P.midship_exponent;
+    const double xf = P.pmb_fwd * L, xa = P.pmb_aft * L;
+    if (x <= xf) {
+      const double s = std::clamp(x / xf, 0.0, 1.0);
+      const double e = 2.4 + (n - 2.4) * s * s;
+      return {e, e};
+    }
+    if (x < xa) return {n, n};
+    const double s = std::clamp((x - xa) / (P.boss_end * L - xa), 0.0, 1.0);
+    const double p_end = 1.25 + (4.0 - 1.25) * stern, q_end = 1.15 + (2.6 - 1.15) * stern;
+    const double w = 1.0 - std::pow(s, 1.3);
+    return {p_end + (n - p_end) * w, q_end + (n - q_end) * w};
+  }
+  // Waterline half-breadth factor along a level: 0 at the end, 1 on the parallel middle body.
+  [[nodiscard]] static double run(double s, double m, double k) {
+    s = std::clamp(s, 0.0, 1.0);
+    return std::pow(1.0 - std::pow(1.0 - s, m), 1.0 / k);
+  }
+
+  // Point of the section family Y = (1 - ζ^p)^(1/q) (Y = y/b, ζ = -z/T) on the ray at polar
+  // angle φ from the keel: an even spread of girth around the bilge for any exponents.
+  [[nodiscard]] static std::pair<double, double> section_point(double phi, double p, double q) {
+    const double s = std::sin(phi), c = std::cos(phi);
+    double lo = 0.0, hi = 1.0 / std::max(std::max(s, c), 1e-12);
+    for (int it = 0; it < 60; ++it) {
+      const double r = 0.5 * (lo + hi);
+      const double g = std::pow(r * s, q) + std::pow(r * c, p) - 1.0;
+      (g > 0 ? hi : lo) = r;
+    }
+    const double r = 0.5 * (lo + hi);
+    return {r * s, r * c};  // (Y, ζ)
+  }
+
+  [[nodiscard]] Point3 at(int patch, double u, double v) const {
+    const bool underwater = v <= kWaterlineGirth;
+    const double phi = 0.5 * pi * std::min(v / kWaterlineGirth, 1.0);
+    // x depends on the height (end profiles) and the height on the section exponents at x:
+    // a few fixed-point sweeps settle both.
+    double x = 0.5 * L, z = 0.0, Y = 1.0, factor = 1.0;
+    for (int sweep = 0; sweep < 4; ++sweep) {
+      const auto [p, q] = exponents(x, patch == 0 ? 0.0 : P.stern);
+      if (underwater) {
+        const auto [Yp, zeta] = section_point(phi, p, q);
+        Y = Yp;
+        z = -T * zeta;
+      } else {
+        Y = 1.0;
+        z = P.freeboard * T * (v - kWaterlineGirth) / (1.0 - kWaterlineGirth);
+      }
+      const double zl = std::min(z, 0.0);  // above the waterline the hull is wall-sided
+      if (patch == 0) {
+        const double x0 = bow_end(zl), x1 = 0.5 * L;
+        x = x0 + (x1 - x0) * (1.0 - std::cos(0.5 * pi * u));
+        factor = run((x - x0) / (P.pmb_fwd * L - x0), P.entrance_fullness, 1.0 + 1.2 * bulb(zl));
+      } else {
+        const double x0 = 0.5 * L, x1 = stern_end(zl);
+        x = x0 + (x1 - x0) * std::sin(0.5 * pi * u);
+        factor = run((x1 - x) / (x1 - P.pmb_aft * L), P.run_fullness, 1.0 + 1.0 * boss(zl));
+      }
+    }
+    double b = 0.5 * B * factor;
+    if (patch == 1) {
+      // Equal sectional area for every stern parameter: a V section gets a wider waterline.
+      const auto [p, q] = exponents(x, P.stern);
+      const auto [pr, qr] = exponents(x, 0.5);
+      b *= section_factor(pr, qr) / section_factor(p, q);
+    }
+    return {x, b * Y, z};
+  }
+};
+
+void check(const TankerParameters& p) {
+  const auto bad = [](const std::string& what) { throw std::invalid_argument("tanker parameters: " + what); };
+  if (!(p.lpp > 0.0 && p.lpp < 1000.0)) bad("lpp must be in (0, 1000) m");
+  if (!(p.lpp_over_beam >= 3.0 && p.lpp_over_beam <= 12.0)) bad("Lpp/B must be in [3, 12]");
+  if (!(p.beam_over_draft >= 1.5 && p.beam_over_draft <= 6.0)) bad("B/T must be in [1.5, 6]");
+  if (!(p.stern >= 0.0 && p.stern <= 1.0)) bad("stern must be in [0, 1] (0 = V, 1 = U)");
+  if (!(p.pmb_fwd > 0.1 && p.pmb_fwd < 0.5 && p.pmb_aft > 0.5 && p.pmb_aft < 0.85))
+    bad("the parallel middle body must lie within x/Lpp 0.1 to 0.85 around midship");
+  if (p.poles_u < 6 || p.poles_v < 6) bad("at least 6 poles per direction");
+}
+
+}  // namespace
+
+Point3 tanker_shape(const TankerParameters& parameters, int patch, double u, double v) {
+  check(parameters);
+  const double L = parameters.lpp, B = L / parameters.lpp_over_beam, T = B / parameters.beam_over_draft;
+  return Shape{parameters, L, B, T}.at(patch, u, v);
+}
+
+HullSurface generate_tanker(const TankerParameters& parameters) {
+  check(parameters);
+  const double L = parameters.lpp, B = L / parameters.lpp_over_beam, T = B / parameters.beam_over_draft;
+  const Shape shape{parameters, L, B, T};
+  constexpr int rows = 121, cols = 71;
+  SurfaceFitOptions opt;
+  for (int i = 0; i < rows; ++i) opt.params_u.push_back(static_cast<double>(i) / (rows - 1));
+  for (int j = 0; j < cols; ++j) opt.params_v.push_back(static_cast<double>(j) / (cols - 1));
+  // Uniform clamped knots: one layout for every generated hull.
+  const auto uniform = [](int degree, int count) {
+    std::vector<double> k(static_cast<size_t>(degree + 1), 0.0);
+    for (int i = 1; i < count - degree; ++i) k.push_back(static_cast<double>(i) / (count - degree));
+    k.insert(k.end(), static_cast<size_t>(degree + 1), 1.0);
+    return k;
+  };
+  opt.knots_u = uniform(3, parameters.poles_u);
+  opt.knots_v = uniform(3, parameters.poles_v);
+  HullSurface hull;
+  hull.lpp = L;
+  hull.draft = T;
+  hull.half_body = true;
+  hull.name = "tanker (stern " + std::to_string(parameters.stern) + ")";
+  for (int patch = 0; patch < 2; ++patch) {
+    PointGrid g;
+    g.rows = rows;
+    g.cols = cols;
+    for (int i = 0; i < rows; ++i)
+      for (int j = 0; j < cols; ++j)
+        g.points.push_back(shape.at(patch, opt.params_u[static_cast<size_t>(i)], opt.params_v[static_cast<size_t>(j)]));
+    Surface s = approximate(g, 3, 3, parameters.poles_u, parameters.poles_v, opt);
+    // Keep the centreplane edges exactly on y = 0 (round-off of the fit otherwise leaves 1e-17).
+    for (int i = 0; i < s.count_u; ++i) s.pole(i, 0).y() = 0.0;
+    const int end = patch == 0 ? 0 : s.count_u - 1;
+    for (int j = 0; j < s.count_v; ++j) s.pole(end, j).y() = 0.0;
+    hull.patches.push_back({std::move(s), {}});
+  }
+  // u runs aft and v upwards: su x sv points to port on the starboard side; flip to outward.
+  for (Patch& p : hull.patches) {
+    Surface& s = p.surface;
+    const Surface copy = s;
+    for (int i = 0; i < s.count_u; ++i)
+      for (int j = 0; j < s.count_v; ++j) s.pole(i, j) = copy.pole(i, s.count_v - 1 - j);
+  }
+  return hull;
+}
+
+}  // namespace hullopt::nurbs

@@ -1,4 +1,5 @@
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 
@@ -10,31 +11,31 @@
 namespace hullopt::nurbs {
 namespace {
 
-struct Region {
-  double x_from, x_to;
-};
-
-// Membership of a parameter point: inside the trim, below the waterline, within [x_from, x_to].
+// Membership of a parameter point: -1 outside (trimmed away, above the waterline, outside
+// [x_from, x_to]); else the bin: 0 forward of x_split, 1 aft of it.
 struct Domain {
   const Surface& s;
   const std::vector<TrimPolygon>& trims;
-  Region region;
-  bool contains(double u, double v, const Point3& p) const {
-    return p.z() <= 0.0 && p.x() >= region.x_from && p.x() <= region.x_to && inside_trim(trims, {u, v});
+  double x_from, x_to, x_split;
+  [[nodiscard]] int bin(double u, double v, const Point3& p) const {
+    if (p.z() > 0.0 || p.x() < x_from || p.x() > x_to || !inside_trim(trims, {u, v})) return -1;
+    return p.x() < x_split ? 0 : 1;
   }
 };
 
 void accumulate(const Domain& dom, double u0, double u1, double v0, double v1, int depth,
-                const HydrostaticsOptions& opt, HullIntegrals& out) {
+                const HydrostaticsOptions& opt, HullIntegrals* out) {
   // Classify the cell by a 3 x 3 sample; uniform cells are integrated whole.
-  int in = 0, total = 0;
+  int first = -2;
+  bool uniform = true;
   for (int a = 0; a <= 2; ++a)
     for (int b = 0; b <= 2; ++b) {
       const double u = u0 + (u1 - u0) * a / 2.0, v = v0 + (v1 - v0) * b / 2.0;
-      in += dom.contains(u, v, point(dom.s, u, v)) ? 1 : 0;
-      ++total;
+      const int k = dom.bin(u, v, point(dom.s, u, v));
+      if (first == -2) first = k;
+      uniform = uniform && k == first;
     }
-  const bool uniform = in == 0 || in == total;
+  const int in = uniform && first == -1 ? 0 : 1;
   // Trim polygon vertices inside the cell make it non-uniform whatever the samples say.
   bool trim_inside = false;
   if (uniform)
@@ -62,17 +63,19 @@ void accumulate(const Domain& dom, double u0, double u1, double v0, double v1, i
     for (size_t b = 0; b < g.nodes.size(); ++b) {
       const double u = u0 + hu * (1.0 + g.nodes[a]), v = v0 + hv * (1.0 + g.nodes[b]);
       const SurfaceDerivatives d = derivatives(dom.s, u, v, 1);
-      if (check_each && !dom.contains(u, v, d.s)) continue;
+      const int k = check_each ? dom.bin(u, v, d.s) : first;
+      if (k < 0) continue;
+      HullIntegrals& o = out[k];
       const double w = g.weights[a] * g.weights[b] * hu * hv;
       const Point3 n = d.su.cross(d.sv);  // outward, |n| = dA / (du dv)
       const Point3& p = d.s;
-      out.area += w * n.norm();
-      out.volume += w * p.z() * n.z();
-      out.moment_x += w * p.x() * p.z() * n.z();
-      out.moment_z += w * 0.5 * p.z() * p.z() * n.z();
-      out.waterplane -= w * n.z();
-      out.waterplane_moment_x -= w * p.x() * n.z();
-      out.max_half_breadth = std::max(out.max_half_breadth, std::abs(p.y()));
+      o.area += w * n.norm();
+      o.volume += w * p.z() * n.z();
+      o.moment_x += w * p.x() * p.z() * n.z();
+      o.moment_z += w * 0.5 * p.z() * p.z() * n.z();
+      o.waterplane -= w * n.z();
+      o.waterplane_moment_x -= w * p.x() * n.z();
+      o.max_half_breadth = std::max(o.max_half_breadth, std::abs(p.y()));
     }
 }
 
@@ -122,14 +125,14 @@ double max_half_breadth(const HullSurface& hull) {
   return best;
 }
 
-}  // namespace
-
-HullIntegrals integrate(const HullSurface& hull, double x_from, double x_to, const HydrostaticsOptions& opt) {
-  HullIntegrals total;
+// Integrals forward of (out[0]) and aft of (out[1]) x_split in one pass.
+std::array<HullIntegrals, 2> integrate_split(const HullSurface& hull, double x_from, double x_to, double x_split,
+                                             const HydrostaticsOptions& opt) {
+  std::array<HullIntegrals, 2> total;
   for (const Patch& patch : hull.patches) {
     const Surface& s = patch.surface;
     const auto trims = trim_polygons(patch);
-    const Domain dom{s, trims, {x_from, x_to}};
+    const Domain dom{s, trims, x_from, x_to, x_split};
     const auto pu = static_cast<size_t>(s.degree_u), pv = static_cast<size_t>(s.degree_v);
     for (size_t i = pu; i + 1 < s.knots_u.size() - pu; ++i) {
       if (s.knots_u[i + 1] <= s.knots_u[i]) continue;
@@ -140,17 +143,35 @@ HullIntegrals integrate(const HullSurface& hull, double x_from, double x_to, con
           for (int b = 0; b < 2; ++b) {
             const double du = (s.knots_u[i + 1] - s.knots_u[i]) / 2, dv = (s.knots_v[j + 1] - s.knots_v[j]) / 2;
             accumulate(dom, s.knots_u[i] + a * du, s.knots_u[i] + (a + 1) * du, s.knots_v[j] + b * dv,
-                       s.knots_v[j] + (b + 1) * dv, 0, opt, total);
+                       s.knots_v[j] + (b + 1) * dv, 0, opt, total.data());
           }
       }
     }
   }
-  if (hull.half_body) {
-    for (double* v : {&total.area, &total.volume, &total.moment_x, &total.moment_z, &total.waterplane,
-                      &total.waterplane_moment_x})
-      *v *= 2.0;
-  }
+  if (hull.half_body)
+    for (HullIntegrals& t : total)
+      for (double* v : {&t.area, &t.volume, &t.moment_x, &t.moment_z, &t.waterplane, &t.waterplane_moment_x})
+        *v *= 2.0;
   return total;
+}
+
+HullIntegrals sum(const HullIntegrals& a, const HullIntegrals& b) {
+  HullIntegrals s;
+  s.area = a.area + b.area;
+  s.volume = a.volume + b.volume;
+  s.moment_x = a.moment_x + b.moment_x;
+  s.moment_z = a.moment_z + b.moment_z;
+  s.waterplane = a.waterplane + b.waterplane;
+  s.waterplane_moment_x = a.waterplane_moment_x + b.waterplane_moment_x;
+  s.max_half_breadth = std::max(a.max_half_breadth, b.max_half_breadth);
+  return s;
+}
+
+}  // namespace
+
+HullIntegrals integrate(const HullSurface& hull, double x_from, double x_to, const HydrostaticsOptions& opt) {
+  const auto halves = integrate_split(hull, x_from, x_to, x_to, opt);
+  return sum(halves[0], halves[1]);
 }
 
 std::vector<std::vector<Point3>> section_curves(const HullSurface& hull, double x, int resolution) {
@@ -194,9 +215,10 @@ double sectional_area(const HullSurface& hull, double x, int resolution, double 
 Hydrostatics hydrostatics(const HullSurface& hull, const HydrostaticsOptions& opt) {
   constexpr double inf = std::numeric_limits<double>::infinity();
   const double L = hull.lpp, mid = 0.5 * L;
-  const HullIntegrals all = integrate(hull, -inf, inf, opt);
-  const HullIntegrals aft = integrate(hull, mid, inf, opt);
-  const HullIntegrals fwd = integrate(hull, -inf, mid, opt);
+  const auto halves = integrate_split(hull, -inf, inf, mid, opt);
+  const HullIntegrals& fwd = halves[0];
+  const HullIntegrals& aft = halves[1];
+  const HullIntegrals all = sum(fwd, aft);
   Hydrostatics h;
   h.lpp = L;
   h.draft = hull.draft;

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <map>
 #include <utility>
 
@@ -35,13 +36,52 @@ std::vector<SectionPolyline> plane_section(const Patch& patch, const Plane& plan
   const auto us = grid_params(s.knots_u, s.degree_u, resolution);
   const auto vs = grid_params(s.knots_v, s.degree_v, resolution);
   const size_t nu = us.size(), nv = vs.size();
-  std::vector<double> f(nu * nv);
-  for (size_t i = 0; i < nu; ++i)
-    for (size_t j = 0; j < nv; ++j) {
-      double d = (point(s, us[i], vs[j]) - plane.origin).dot(n);
-      if (d == 0.0) d = 1e-300;  // nudge exact zeros so every crossing is a sign change
-      f[i * nv + j] = d;
+  // Convex-hull property: a knot-span cell whose poles all lie on one side of the plane cannot
+  // cross it, so only cells of straddling spans are sampled (a large saving for sections).
+  const auto spans = [](const std::vector<double>& knots, int degree) {
+    std::vector<int> out;  // span index of every grid interval
+    const auto p = static_cast<size_t>(degree);
+    for (size_t i = p; i + 1 < knots.size() - p; ++i)
+      if (knots[i + 1] > knots[i]) out.push_back(static_cast<int>(i));
+    return out;
+  };
+  const auto span_u = spans(s.knots_u, s.degree_u), span_v = spans(s.knots_v, s.degree_v);
+  std::vector<char> active(span_u.size() * span_v.size(), 0);
+  for (size_t a = 0; a < span_u.size(); ++a)
+    for (size_t b = 0; b < span_v.size(); ++b) {
+      double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+      for (int i = span_u[a] - s.degree_u; i <= span_u[a]; ++i)
+        for (int j = span_v[b] - s.degree_v; j <= span_v[b]; ++j) {
+          const double d = (s.pole(i, j) - plane.origin).dot(n);
+          lo = std::min(lo, d);
+          hi = std::max(hi, d);
+        }
+      active[a * span_v.size() + b] = (lo <= 0.0 && hi >= 0.0) ? 1 : 0;
     }
+  const auto cell_active = [&](size_t i, size_t j) {
+    const size_t a = std::min(i / static_cast<size_t>(resolution), span_u.size() - 1);
+    const size_t b = std::min(j / static_cast<size_t>(resolution), span_v.size() - 1);
+    return active[a * span_v.size() + b] != 0;
+  };
+  const double size = [&] {
+    Point3 lo = s.poles.front(), hi = s.poles.front();
+    for (const Point3& q : s.poles) {
+      lo = lo.cwiseMin(q);
+      hi = hi.cwiseMax(q);
+    }
+    return (hi - lo).norm();
+  }();
+  std::vector<double> f(nu * nv, std::numeric_limits<double>::quiet_NaN());
+  const auto node = [&](size_t i, size_t j) {
+    double& d = f[i * nv + j];
+    if (std::isnan(d)) {
+      d = (point(s, us[i], vs[j]) - plane.origin).dot(n);
+      // Points on the plane to round-off count as above it, so a patch edge that lies in the
+      // plane (fore and after body meeting at midship) is found once, not in pieces.
+      if (std::abs(d) <= 1e-12 * size) d = 1e-300;
+    }
+    return d;
+  };
   const auto polygons = trim_polygons(patch);
   const auto dist = [&](double u, double v) { return (point(s, u, v) - plane.origin).dot(n); };
 
@@ -54,7 +94,7 @@ std::vector<SectionPolyline> plane_section(const Patch& patch, const Plane& plan
     double a = 0.0, b = 1.0;
     const double u0 = us[i], v0 = vs[j];
     const double u1 = dir == 0 ? us[i + 1] : u0, v1 = dir == 0 ? v0 : vs[j + 1];
-    double fa = f[i * nv + j], fb = dir == 0 ? f[(i + 1) * nv + j] : f[i * nv + j + 1];
+    double fa = node(i, j), fb = dir == 0 ? node(i + 1, j) : node(i, j + 1);
     // Illinois-modified regula falsi along the edge: exact points on the plane.
     int side = 0;
     double t = 0.5;
@@ -87,8 +127,9 @@ std::vector<SectionPolyline> plane_section(const Patch& patch, const Plane& plan
   std::vector<std::pair<int, int>> segments;
   for (size_t i = 0; i + 1 < nu; ++i)
     for (size_t j = 0; j + 1 < nv; ++j) {
-      const double c00 = f[i * nv + j], c10 = f[(i + 1) * nv + j];
-      const double c11 = f[(i + 1) * nv + j + 1], c01 = f[i * nv + j + 1];
+      if (!cell_active(i, j)) continue;
+      const double c00 = node(i, j), c10 = node(i + 1, j);
+      const double c11 = node(i + 1, j + 1), c01 = node(i, j + 1);
       std::vector<int> ids;  // edges in order: bottom (v=j), right (u=i+1), top (v=j+1), left (u=i)
       if ((c00 > 0) != (c10 > 0)) ids.push_back(crossing_on(i, j, 0));
       if ((c10 > 0) != (c11 > 0)) ids.push_back(crossing_on(i + 1, j, 1));
@@ -149,14 +190,6 @@ std::vector<SectionPolyline> plane_section(const Patch& patch, const Plane& plan
 
   // Refine: insert points at parameter midpoints, solved back onto the plane by Newton in the
   // direction of the distance gradient, until every chord deviates less than the tolerance.
-  const double size = [&] {
-    Point3 lo = s.poles.front(), hi = s.poles.front();
-    for (const Point3& q : s.poles) {
-      lo = lo.cwiseMin(q);
-      hi = hi.cwiseMax(q);
-    }
-    return (hi - lo).norm();
-  }();
   const double tol = refine_tolerance * size;
   const auto onto_plane = [&](Point2 uv, Crossing& c) {
     for (int it = 0; it < 20; ++it) {
