@@ -23,31 +23,117 @@ struct Domain {
   }
 };
 
+void add_point(const SurfaceDerivatives& d, double w, HullIntegrals& o) {
+  const Point3 n = d.su.cross(d.sv);  // outward, |n| = dA / (du dv)
+  const Point3& p = d.s;
+  o.area += w * n.norm();
+  o.volume += w * p.z() * n.z();
+  o.moment_x += w * p.x() * p.z() * n.z();
+  o.moment_z += w * 0.5 * p.z() * p.z() * n.z();
+  o.waterplane -= w * n.z();
+  o.waterplane_moment_x -= w * p.x() * n.z();
+  o.max_half_breadth = std::max(o.max_half_breadth, std::abs(p.y()));
+}
+
+// A cell cut by the waterline only: Gauss in the direction along which z varies least, and for
+// every outer node Gauss over the exact sub-interval of the inner line where z <= 0 (its end
+// found by regula falsi), so the curved cut costs no bisection. False when the cut is not a
+// single crossing per line (the caller then bisects).
+bool integrate_waterline_cut(const Domain& dom, double u0, double u1, double v0, double v1,
+                             const HydrostaticsOptions& opt, int bin, HullIntegrals* out) {
+  const Surface& s = dom.s;
+  const double dz_u = std::abs(point(s, u1, 0.5 * (v0 + v1)).z() - point(s, u0, 0.5 * (v0 + v1)).z());
+  const double dz_v = std::abs(point(s, 0.5 * (u0 + u1), v1).z() - point(s, 0.5 * (u0 + u1), v0).z());
+  const bool inner_v = dz_v >= dz_u;
+  const double o0 = inner_v ? u0 : v0, o1 = inner_v ? u1 : v1;
+  const double i0 = inner_v ? v0 : u0, i1 = inner_v ? v1 : u1;
+  const auto at = [&](double outer, double inner) { return inner_v ? point(s, outer, inner) : point(s, inner, outer); };
+  const GaussRule& g = gauss_legendre(opt.gauss_points);
+  const double ho = 0.5 * (o1 - o0);
+  struct Line {
+    double a, b;  // inner sub-interval below the waterline
+  };
+  std::vector<Line> lines;
+  for (double node : g.nodes) {
+    const double t = o0 + ho * (1.0 + node);
+    const double za = at(t, i0).z(), zm = at(t, 0.5 * (i0 + i1)).z(), zb = at(t, i1).z();
+    const int changes = ((za > 0) != (zm > 0)) + ((zm > 0) != (zb > 0));
+    if (changes > 1) return false;
+    if (za > 0 && zb > 0) {
+      lines.push_back({0, 0});
+      continue;
+    }
+    if (za <= 0 && zb <= 0) {
+      lines.push_back({i0, i1});
+      continue;
+    }
+    double a = i0, b = i1, fa = za, fb = zb, root = 0.5 * (a + b);
+    int side = 0;
+    for (int it = 0; it < 60; ++it) {
+      root = (a * fb - b * fa) / (fb - fa);
+      const double fr = at(t, root).z();
+      if (std::abs(fr) < 1e-15 || b - a < 1e-15 * (i1 - i0)) break;
+      if ((fr > 0) == (fb > 0)) {
+        b = root;
+        fb = fr;
+        if (side == -1) fa *= 0.5;
+        side = -1;
+      } else {
+        a = root;
+        fa = fr;
+        if (side == 1) fb *= 0.5;
+        side = 1;
+      }
+    }
+    lines.push_back(za <= 0 ? Line{i0, root} : Line{root, i1});
+  }
+  for (size_t k = 0; k < g.nodes.size(); ++k) {
+    const double t = o0 + ho * (1.0 + g.nodes[k]);
+    const Line& l = lines[k];
+    if (l.b <= l.a) continue;
+    const double hi = 0.5 * (l.b - l.a);
+    for (size_t m = 0; m < g.nodes.size(); ++m) {
+      const double r = l.a + hi * (1.0 + g.nodes[m]);
+      const SurfaceDerivatives d = inner_v ? derivatives(s, t, r, 1) : derivatives(s, r, t, 1);
+      add_point(d, g.weights[k] * g.weights[m] * ho * hi, out[bin]);
+    }
+  }
+  return true;
+}
+
 void accumulate(const Domain& dom, double u0, double u1, double v0, double v1, int depth,
                 const HydrostaticsOptions& opt, HullIntegrals* out) {
   // Classify the cell by a 3 x 3 sample; uniform cells are integrated whole.
-  int first = -2;
-  bool uniform = true;
+  int first = -2, first_dry = -2;
+  bool uniform = true, uniform_ignoring_waterline = true;
   for (int a = 0; a <= 2; ++a)
     for (int b = 0; b <= 2; ++b) {
       const double u = u0 + (u1 - u0) * a / 2.0, v = v0 + (v1 - v0) * b / 2.0;
-      const int k = dom.bin(u, v, point(dom.s, u, v));
+      Point3 p = point(dom.s, u, v);
+      const int k = dom.bin(u, v, p);
+      p.z() = std::min(p.z(), 0.0);
+      const int k_dry = dom.bin(u, v, p);
       if (first == -2) first = k;
+      if (first_dry == -2) first_dry = k_dry;
       uniform = uniform && k == first;
+      uniform_ignoring_waterline = uniform_ignoring_waterline && k_dry == first_dry;
     }
   const int in = uniform && first == -1 ? 0 : 1;
   // Trim polygon vertices inside the cell make it non-uniform whatever the samples say.
   bool trim_inside = false;
-  if (uniform)
-    for (const TrimPolygon& poly : dom.trims) {
-      for (const Point2& q : poly.points)
-        if (q.x() > u0 && q.x() < u1 && q.y() > v0 && q.y() < v1) {
-          trim_inside = true;
-          break;
-        }
-      if (trim_inside) break;
-    }
+  for (const TrimPolygon& poly : dom.trims) {
+    for (const Point2& q : poly.points)
+      if (q.x() > u0 && q.x() < u1 && q.y() > v0 && q.y() < v1) {
+        trim_inside = true;
+        break;
+      }
+    if (trim_inside) break;
+  }
   if (uniform && !trim_inside && in == 0 && depth > 0) return;
+  // Cut only by the waterline (inside the trim, one x bin): exact cut, no bisection.
+  if (!uniform && !trim_inside && uniform_ignoring_waterline && first_dry >= 0 && depth >= 1 &&
+      integrate_waterline_cut(dom, u0, u1, v0, v1, opt, first_dry, out))
+    return;
   if ((!uniform || trim_inside) && depth < opt.max_depth) {
     const double um = 0.5 * (u0 + u1), vm = 0.5 * (v0 + v1);
     accumulate(dom, u0, um, v0, vm, depth + 1, opt, out);
@@ -65,17 +151,7 @@ void accumulate(const Domain& dom, double u0, double u1, double v0, double v1, i
       const SurfaceDerivatives d = derivatives(dom.s, u, v, 1);
       const int k = check_each ? dom.bin(u, v, d.s) : first;
       if (k < 0) continue;
-      HullIntegrals& o = out[k];
-      const double w = g.weights[a] * g.weights[b] * hu * hv;
-      const Point3 n = d.su.cross(d.sv);  // outward, |n| = dA / (du dv)
-      const Point3& p = d.s;
-      o.area += w * n.norm();
-      o.volume += w * p.z() * n.z();
-      o.moment_x += w * p.x() * p.z() * n.z();
-      o.moment_z += w * 0.5 * p.z() * p.z() * n.z();
-      o.waterplane -= w * n.z();
-      o.waterplane_moment_x -= w * p.x() * n.z();
-      o.max_half_breadth = std::max(o.max_half_breadth, std::abs(p.y()));
+      add_point(d, g.weights[a] * g.weights[b] * hu * hv, out[k]);
     }
 }
 
@@ -249,15 +325,15 @@ Hydrostatics hydrostatics(const HullSurface& hull, const HydrostaticsOptions& op
     if (!full(mid)) return mid;
     double a = mid, b = outer;
     // March first so a bisection does not jump over a dip in A(x).
-    for (int k = 1; k <= 40; ++k) {
-      const double x = mid + (outer - mid) * k / 40.0;
+    for (int k = 1; k <= 20; ++k) {
+      const double x = mid + (outer - mid) * k / 20.0;
       if (!full(x)) {
         b = x;
         break;
       }
       a = x;
     }
-    for (int it = 0; it < 30; ++it) {
+    for (int it = 0; it < 16; ++it) {  // to 1e-6 of the half length
       const double m = 0.5 * (a + b);
       (full(m) ? a : b) = m;
     }
