@@ -1,5 +1,5 @@
 # The hullopt executable: one subcommand per module (app/src/cmd_<module>.cpp), wired in main.cpp.
-set(app_sources src/main.cpp src/cmd_hull.cpp)
+set(app_sources src/main.cpp src/cmd_hull.cpp src/hull_io.cpp src/svg.cpp)
 set(app_libs hullopt::nurbs hullopt::iges)
 set(app_defs "")
 foreach(module gridgen rans selfprop zigzag optimizer)
@@ -14,5 +14,5 @@ endforeach()
 add_executable(hullopt ${app_sources})
 target_include_directories(hullopt PRIVATE include)
 target_compile_definitions(hullopt PRIVATE ${app_defs} HULLOPT_VERSION="${PROJECT_VERSION}")
-target_link_libraries(hullopt PRIVATE ${app_libs} hullopt_warnings CLI11::CLI11 nlohmann_json::nlohmann_json fmt::fmt)
+target_link_libraries(hullopt PRIVATE ${app_libs} hullopt_warnings CLI11::CLI11 nlohmann_json::nlohmann_json fmt::fmt assimp::assimp)
 set_target_properties(hullopt PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)

@@ -1,0 +1,37 @@
+// Loading a hull from the command line: IGES import, ship-frame mapping, and the shared options.
+#pragma once
+
+#include <filesystem>
+#include <optional>
+#include <string>
+
+#include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
+
+#include "hullopt/nurbs/frame.hpp"
+#include "hullopt/nurbs/hull.hpp"
+
+namespace hullopt::app {
+
+// The hull options shared by every command that reads a hull (`hull info` and friends).
+struct HullOptions {
+  std::string unit = "file";  // file | m | mm | cm | in | ft
+  std::string axes = "auto";
+  std::string body = "auto";  // auto | half | full
+  std::optional<double> draft, waterline, lpp, ap;
+};
+void add_hull_options(CLI::App& cmd, HullOptions& options);
+
+struct LoadedHull {
+  nurbs::HullSurface hull;
+  nurbs::FrameReport report;
+  std::string unit_name;  // unit the file was read in
+  int trimmed_faces = 0;
+};
+
+// Reads FILE and maps it into the ship frame; throws UserError naming the file and the problem.
+LoadedHull load_hull(const std::filesystem::path& file, const HullOptions& options);
+
+nlohmann::json hydrostatics_json(const nurbs::Hydrostatics& h);
+
+}  // namespace hullopt::app
