@@ -11,6 +11,7 @@ packages=(
   libtomlplusplus-dev libcli11-dev libfmt-dev nlohmann-json3-dev libsqlite3-dev
   libgtest-dev libgmock-dev
   libopenmpi-dev openmpi-bin
+  libpagmo-dev  # bench/optimizer only (the peer NSGA-II); optional at configure time
 )
 
 missing=()

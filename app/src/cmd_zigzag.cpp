@@ -284,6 +284,7 @@ struct Options {
   bool json = false;
   bool symmetric = false;
   std::string out;
+  std::string save_ship;  // write the ship actually simulated as a TOML file
   double dt = 0.0;
   std::optional<double> wp0, tp;
 };
@@ -302,6 +303,11 @@ void run(const Options& o) {
     }
   }
   if (o.symmetric) ship = zz::without_asymmetry(ship);
+  if (!o.save_ship.empty()) {
+    std::ofstream f(o.save_ship);
+    f << zz::to_toml(ship);
+    if (!f) throw UserError("--save-ship " + o.save_ship + ": cannot write the file");
+  }
   if (o.dt < 0.0) throw UserError("--dt must be positive");
   zz::SimOptions so;
   so.dt = o.dt;
@@ -441,6 +447,8 @@ void add_zigzag_commands(CLI::App& app) {
                 "zigzag: rudder first to port (default starboard); turn: turn to port");
   cmd->add_flag("--json", opts->json, "print one JSON object with the results");
   cmd->add_option("-o,--out", opts->out, "folder for history.csv, heading_rudder.svg, track.svg");
+  cmd->add_option("--save-ship", opts->save_ship,
+                  "write the ship as simulated (e.g. derived from --hull) as a TOML ship file");
   cmd->add_option("--dt", opts->dt, "time step in seconds (default L/U0/100)");
   cmd->add_option("--wp0", opts->wp0, "wake fraction w_P0 from a self-propulsion result");
   cmd->add_option("--tp", opts->tp, "thrust deduction t_P from a self-propulsion result");

@@ -23,12 +23,16 @@ struct Box {
   }
 };
 
+// Bounding box of the used (trimmed) part of the patches: tessellation vertices inside the trim.
 Box sample_box(const std::vector<Patch>& patches) {
   Box b;
-  Mesh m;
-  for (size_t i = 0; i < patches.size(); ++i) tessellate(patches[i], 1e-4, m, static_cast<int>(i));
-  for (const auto& t : m.triangles)
-    for (int k : t) b.add(m.vertices[static_cast<size_t>(k)]);
+  for (const Patch& p : patches) {
+    Mesh m;
+    tessellate(p, 1e-4, m);
+    const auto polygons = trim_polygons(p);
+    for (size_t k = 0; k < m.vertices.size(); ++k)
+      if (inside_trim(polygons, m.uv[k])) b.add(m.vertices[k]);
+  }
   return b;
 }
 
@@ -208,7 +212,7 @@ HullSurface to_ship_frame(std::vector<Patch> patches, const FrameOptions& opt, F
 
   // Half or full body, and the side.
   const double span_y = box.hi.y() - box.lo.y();
-  const double tol_y = 2e-3 * span_y;
+  const double tol_y = 1e-2 * span_y;  // shipyard files leave centreline vertices mm off y = 0
   bool half = false;
   if (opt.body == FrameOptions::Body::half) {
     half = true;

@@ -53,29 +53,38 @@ struct Shape {
     const double r = 0.5 * P.propeller_diameter * L;
     const double zs = P.shaft_height * T;
     const double heel = 0.925, counter = 1.012;
-    const double below = 1.0 - sigmoid((z - (zs - 1.05 * r)) / (0.14 * T));
+    const double below = 1.0 - sigmoid((z - (zs - 1.05 * r)) / (0.25 * T));
     const double above = sigmoid((z - (zs + 1.75 * r)) / (0.12 * T));
     return L * (P.boss_end + (heel - P.boss_end) * below + (counter - P.boss_end) * above);
   }
   // Section exponents (p, q) at x for a stern parameter.
+  // Section exponents (p, q) at x for a stern parameter; they leave the midship value with zero
+  // slope and curvature (cubic blends) so the section shape changes fairly along the length.
   [[nodiscard]] std::pair<double, double> exponents(double x, double stern) const {
     const double n = P.midship_exponent;
     const double xf = P.pmb_fwd * L, xa = P.pmb_aft * L;
     if (x <= xf) {
-      const double s = std::clamp(x / xf, 0.0, 1.0);
-      const double e = 2.4 + (n - 2.4) * s * s;
+      const double x_bow = -(P.bulb_length + 0.01) * L;  // ahead of every point of the hull
+      const double s = std::clamp((x - x_bow) / (xf - x_bow), 0.0, 1.0);
+      const double e = 2.4 + (n - 2.4) * (1.0 - std::pow(1.0 - s, 3.0));
       return {e, e};
     }
     if (x < xa) return {n, n};
-    const double s = std::clamp((x - xa) / (P.boss_end * L - xa), 0.0, 1.0);
+    const double x_stern = 1.02 * L;  // aft of every point of the hull
+    const double s = std::clamp((x - xa) / (x_stern - xa), 0.0, 1.0);
     const double p_end = 1.25 + (4.0 - 1.25) * stern, q_end = 1.15 + (2.6 - 1.15) * stern;
-    const double w = 1.0 - std::pow(s, 1.3);
+    const double w = 1.0 - s * s * s;
     return {p_end + (n - p_end) * w, q_end + (n - q_end) * w};
   }
   // Waterline half-breadth factor along a level: 0 at the end, 1 on the parallel middle body.
-  [[nodiscard]] static double run(double s, double m, double k) {
+  // `round` blends a fine end (F) with a round one (√F, bulb nose or boss). Stations crowd
+  // towards the ends quadratically in u, so both F and √F are smooth in u there: no fractional
+  // powers for the fit to ring on.
+  [[nodiscard]] static double run(double s, double m, double round) {
     s = std::clamp(s, 0.0, 1.0);
-    return std::pow(1.0 - std::pow(1.0 - s, m), 1.0 / k);
+    const double f = 1.0 - std::pow(1.0 - s, m);
+    const double w = round * std::exp(-(s / 0.08) * (s / 0.08));  // roundness only near the end
+    return (1.0 - w) * f + w * std::sqrt(f);
   }
 
   // Point of the section family Y = (1 - ζ^p)^(1/q) (Y = y/b, ζ = -z/T) on the ray at polar
@@ -112,11 +121,11 @@ struct Shape {
       if (patch == 0) {
         const double x0 = bow_end(zl), x1 = 0.5 * L;
         x = x0 + (x1 - x0) * (1.0 - std::cos(0.5 * pi * u));
-        factor = run((x - x0) / (P.pmb_fwd * L - x0), P.entrance_fullness, 1.0 + 1.2 * bulb(zl));
+        factor = run((x - x0) / (P.pmb_fwd * L - x0), P.entrance_fullness, bulb(zl));
       } else {
         const double x0 = 0.5 * L, x1 = stern_end(zl);
         x = x0 + (x1 - x0) * std::sin(0.5 * pi * u);
-        factor = run((x1 - x) / (x1 - P.pmb_aft * L), P.run_fullness, 1.0 + 1.0 * boss(zl));
+        factor = run((x1 - x) / (x1 - P.pmb_aft * L), P.run_fullness, boss(zl));
       }
     }
     double b = 0.5 * B * factor;

@@ -15,13 +15,83 @@ namespace {
 // [x_from, x_to]); else the bin: 0 forward of x_split, 1 aft of it.
 struct Domain {
   const Surface& s;
-  const std::vector<TrimPolygon>& trims;
+  const std::vector<TrimPolygon>& trims;  // as trim_polygons gives them
   double x_from, x_to, x_split;
-  [[nodiscard]] int bin(double u, double v, const Point3& p) const {
-    if (p.z() > 0.0 || p.x() < x_from || p.x() > x_to || !inside_trim(trims, {u, v})) return -1;
+  // Bin ignoring the trim (for points known to be inside it).
+  [[nodiscard]] int bin_untrimmed(const Point3& p) const {
+    if (p.z() > 0.0 || p.x() < x_from || p.x() > x_to) return -1;
     return p.x() < x_split ? 0 : 1;
   }
+  [[nodiscard]] int bin(double u, double v, const Point3& p) const {
+    const int k = bin_untrimmed(p);
+    return k < 0 || !inside_trim(trims, {u, v}) ? -1 : k;
+  }
+  // Does any trim edge pass through the cell?
+  [[nodiscard]] bool trim_crosses(double u0, double u1, double v0, double v1) const {
+    const auto orient = [](const Point2& p, const Point2& q, const Point2& r) {
+      return (q.x() - p.x()) * (r.y() - p.y()) - (q.y() - p.y()) * (r.x() - p.x());
+    };
+    for (const TrimPolygon& poly : trims) {
+      const size_t n = poly.points.size();
+      for (size_t i = 0, j = n - 1; i < n; j = i++) {
+        const Point2& a = poly.points[j];
+        const Point2& b = poly.points[i];
+        if (std::max(a.x(), b.x()) < u0 || std::min(a.x(), b.x()) > u1 || std::max(a.y(), b.y()) < v0 ||
+            std::min(a.y(), b.y()) > v1)
+          continue;
+        const auto in_cell = [&](const Point2& q) { return q.x() >= u0 && q.x() <= u1 && q.y() >= v0 && q.y() <= v1; };
+        if (in_cell(a) || in_cell(b)) return true;
+        const auto crosses = [&](const Point2& c, const Point2& d) {
+          const double o1 = orient(a, b, c), o2 = orient(a, b, d), o3 = orient(c, d, a), o4 = orient(c, d, b);
+          return ((o1 > 0) != (o2 > 0)) && ((o3 > 0) != (o4 > 0));
+        };
+        const Point2 c00(u0, v0), c10(u1, v0), c11(u1, v1), c01(u0, v1);
+        if (crosses(c00, c10) || crosses(c10, c11) || crosses(c11, c01) || crosses(c01, c00)) return true;
+      }
+    }
+    return false;
+  }
 };
+
+// Clips a closed polygon to the rectangle [u0,u1] x [v0,v1] (Sutherland–Hodgman: the window is
+// convex, so the result is exact, up to zero-width bridges along the window that cancel in the
+// boundary integrals below).
+std::vector<Point2> clip(const std::vector<Point2>& poly, double u0, double u1, double v0, double v1) {
+  std::vector<Point2> out = poly, in;
+  const auto pass = [&](auto inside, auto cut) {
+    in.swap(out);
+    out.clear();
+    if (in.empty()) return;
+    Point2 prev = in.back();
+    for (const Point2& cur : in) {
+      const bool ci = inside(cur), pi = inside(prev);
+      if (ci) {
+        if (!pi) out.push_back(cut(prev, cur));
+        out.push_back(cur);
+      } else if (pi) {
+        out.push_back(cut(prev, cur));
+      }
+      prev = cur;
+    }
+  };
+  const auto at_u = [](double u) {
+    return [u](const Point2& a, const Point2& b) {
+      const double t = (u - a.x()) / (b.x() - a.x());
+      return Point2(u, a.y() + t * (b.y() - a.y()));
+    };
+  };
+  const auto at_v = [](double v) {
+    return [v](const Point2& a, const Point2& b) {
+      const double t = (v - a.y()) / (b.y() - a.y());
+      return Point2(a.x() + t * (b.x() - a.x()), v);
+    };
+  };
+  pass([u0](const Point2& p) { return p.x() >= u0; }, at_u(u0));
+  pass([u1](const Point2& p) { return p.x() <= u1; }, at_u(u1));
+  pass([v0](const Point2& p) { return p.y() >= v0; }, at_v(v0));
+  pass([v1](const Point2& p) { return p.y() <= v1; }, at_v(v1));
+  return out;
+}
 
 void add_point(const SurfaceDerivatives& d, double w, HullIntegrals& o) {
   const Point3 n = d.su.cross(d.sv);  // outward, |n| = dA / (du dv)
@@ -101,7 +171,7 @@ bool integrate_waterline_cut(const Domain& dom, double u0, double u1, double v0,
   return true;
 }
 
-void accumulate(const Domain& dom, double u0, double u1, double v0, double v1, int depth,
+void accumulate_untrimmed(const Domain& dom, double u0, double u1, double v0, double v1, int depth,
                 const HydrostaticsOptions& opt, HullIntegrals* out) {
   // Classify the cell by a 3 x 3 sample; uniform cells are integrated whole.
   int first = -2, first_dry = -2;
@@ -136,10 +206,10 @@ void accumulate(const Domain& dom, double u0, double u1, double v0, double v1, i
     return;
   if ((!uniform || trim_inside) && depth < opt.max_depth) {
     const double um = 0.5 * (u0 + u1), vm = 0.5 * (v0 + v1);
-    accumulate(dom, u0, um, v0, vm, depth + 1, opt, out);
-    accumulate(dom, um, u1, v0, vm, depth + 1, opt, out);
-    accumulate(dom, u0, um, vm, v1, depth + 1, opt, out);
-    accumulate(dom, um, u1, vm, v1, depth + 1, opt, out);
+    accumulate_untrimmed(dom, u0, um, v0, vm, depth + 1, opt, out);
+    accumulate_untrimmed(dom, um, u1, v0, vm, depth + 1, opt, out);
+    accumulate_untrimmed(dom, u0, um, vm, v1, depth + 1, opt, out);
+    accumulate_untrimmed(dom, um, u1, vm, v1, depth + 1, opt, out);
     return;
   }
   const GaussRule& g = gauss_legendre(opt.gauss_points);
@@ -153,6 +223,71 @@ void accumulate(const Domain& dom, double u0, double u1, double v0, double v1, i
       if (k < 0) continue;
       add_point(d, g.weights[a] * g.weights[b] * hu * hv, out[k]);
     }
+}
+
+// Integral over (trim region ∩ cell) by Green's theorem in the parameter plane:
+// ∫∫ f du dv = ∮ F dv with F(u, v) = ∫ from u0 to u of f(s, v) ds, both by Gauss rules, on the
+// trim loops clipped to the cell, each loop taken with the orientation that makes outer loops
+// count positive and holes negative. Exact for the polygonal trim; the waterline and the x bins
+// are applied point by point (the caller bisects cells that the waterline also crosses).
+void integrate_trimmed_cell(const Domain& dom, double u0, double u1, double v0, double v1,
+                            const HydrostaticsOptions& opt, HullIntegrals* out) {
+  const GaussRule& g = gauss_legendre(opt.gauss_points);
+  for (const TrimPolygon& poly : dom.trims) {
+    double area2 = 0.0;  // twice the signed area: orientation of the loop
+    for (size_t i = 0, j = poly.points.size() - 1; i < poly.points.size(); j = i++)
+      area2 += poly.points[j].x() * poly.points[i].y() - poly.points[i].x() * poly.points[j].y();
+    const double sign = ((area2 > 0) == poly.outer) ? 1.0 : -1.0;
+    const std::vector<Point2> piece = clip(poly.points, u0, u1, v0, v1);
+    const size_t n = piece.size();
+    for (size_t i = 0; i < n; ++i) {
+      const Point2& a = piece[i];
+      const Point2& b = piece[(i + 1) % n];
+      const double dv = b.y() - a.y();
+      if (dv == 0.0) continue;
+      for (size_t k = 0; k < g.nodes.size(); ++k) {
+        const double t = 0.5 * (1.0 + g.nodes[k]);
+        const double u = a.x() + t * (b.x() - a.x()), v = a.y() + t * dv;
+        const double hs = 0.5 * (u - u0);
+        if (hs == 0.0) continue;
+        for (size_t m = 0; m < g.nodes.size(); ++m) {
+          const double su = u0 + hs * (1.0 + g.nodes[m]);
+          const SurfaceDerivatives d = derivatives(dom.s, su, v, 1);
+          const int bin = dom.bin_untrimmed(d.s);
+          if (bin < 0) continue;
+          add_point(d, sign * 0.5 * g.weights[k] * dv * g.weights[m] * hs, out[bin]);
+        }
+      }
+    }
+  }
+}
+
+void accumulate(const Domain& dom, double u0, double u1, double v0, double v1, int depth,
+                const HydrostaticsOptions& opt, HullIntegrals* out) {
+  if (!dom.trims.empty() && dom.trim_crosses(u0, u1, v0, v1)) {
+    // Bisect while the cell is large or the waterline crosses it too; then Green's theorem.
+    bool wet = false, dry = false;
+    for (int a = 0; a <= 2; ++a)
+      for (int b = 0; b <= 2; ++b) {
+        const double z = point(dom.s, u0 + (u1 - u0) * a / 2.0, v0 + (v1 - v0) * b / 2.0).z();
+        (z <= 0.0 ? wet : dry) = true;
+      }
+    if ((depth < 2 || (wet && dry)) && depth < opt.max_depth) {
+      const double um = 0.5 * (u0 + u1), vm = 0.5 * (v0 + v1);
+      accumulate(dom, u0, um, v0, vm, depth + 1, opt, out);
+      accumulate(dom, um, u1, v0, vm, depth + 1, opt, out);
+      accumulate(dom, u0, um, vm, v1, depth + 1, opt, out);
+      accumulate(dom, um, u1, vm, v1, depth + 1, opt, out);
+      return;
+    }
+    integrate_trimmed_cell(dom, u0, u1, v0, v1, opt, out);
+    return;
+  }
+  if (!dom.trims.empty() && !inside_trim(dom.trims, {0.5 * (u0 + u1), 0.5 * (v0 + v1)})) return;
+  // From here the cell lies wholly inside the trim: only the waterline and the x bins cut it.
+  static const std::vector<TrimPolygon> none;
+  const Domain untrimmed{dom.s, none, dom.x_from, dom.x_to, dom.x_split};
+  accumulate_untrimmed(untrimmed, u0, u1, v0, v1, depth, opt, out);
 }
 
 // Largest |y| below the waterline inside the trim: grid search, then a shrinking pattern search.
