@@ -14,8 +14,8 @@ struct TankerParameters {
   double pmb_fwd = 0.32;          // parallel middle body, x/Lpp from FP
   double pmb_aft = 0.67;
   double midship_exponent = 14.0; // superellipse exponent of the midship section (bilge radius)
-  double entrance_fullness = 2.3; // waterline entrance exponent (higher: fuller bow)
-  double run_fullness = 2.0;      // waterline run exponent aft
+  double entrance_fullness = 2.7; // waterline entrance exponent (higher: fuller bow)
+  double run_fullness = 2.4;      // waterline run exponent aft
   double bulb_length = 0.028;     // bulb nose ahead of the FP, x/Lpp
   double bulb_height = -0.60;     // bulb centre, z/T
   double shaft_height = -0.70;    // propeller shaft centre, z/T
