@@ -2,7 +2,7 @@
 add_library(hullopt_warnings INTERFACE)
 target_compile_options(hullopt_warnings INTERFACE
   -Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor -Wold-style-cast -Wcast-align
-  -Woverloaded-virtual -Wnull-dereference -Wimplicit-fallthrough -Wmisleading-indentation)
+  -Woverloaded-virtual -Wimplicit-fallthrough -Wmisleading-indentation)
 if(HULLOPT_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)

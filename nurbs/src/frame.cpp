@@ -279,37 +279,31 @@ HullSurface to_ship_frame(std::vector<Patch> patches, const FrameOptions& opt, F
         wl_aft = std::max(wl_aft, q.x());
       }
   if (!std::isfinite(wl_fwd)) throw FrameError("the hull does not cross its design waterline");
+  // The AP: given; else the file's longitudinal origin when it lies on the hull near the aft end
+  // of the waterline (shipyard files commonly put it there); else the aft end of the waterline.
+  // The FP: Lpp forward of the AP when Lpp is given; else where the design waterline ends forward
+  // (the stem at the DWL), which is the FP of most hulls whose bulb stays below the waterline.
+  const double length = box.hi.x() - box.lo.x();
+  double x_ap = wl_aft;
+  if (opt.ap) {
+    x_ap = *opt.ap;
+    report.lines.push_back("AP: at longitudinal coordinate " + fmt(x_ap) + " m (given)");
+  } else if (box.lo.x() < 0.0 && box.hi.x() > 0.0 && std::abs(wl_aft) < 0.06 * length) {
+    x_ap = 0.0;
+    report.lines.push_back("AP: at the file's longitudinal origin (it lies on the hull near the aft end of the waterline)");
+  } else {
+    report.lines.push_back("AP: at the aft end of the design waterline (no AP in the file; give --ap)");
+  }
   double lpp = 0.0;
   if (opt.lpp) {
     lpp = *opt.lpp;
     report.lines.push_back("Lpp: " + fmt(lpp) + " m (given)");
   } else {
-    lpp = wl_aft - wl_fwd;
-    report.lines.push_back("Lpp: " + fmt(lpp) + " m (waterline length; give --lpp for the true Lpp)");
+    lpp = x_ap - wl_fwd;
+    report.lines.push_back("Lpp: " + fmt(lpp) + " m (AP to the forward end of the design waterline; give --lpp to set it)");
   }
-  const double length = box.hi.x() - box.lo.x();
   if (!(lpp > 0.2 * length) || lpp > 1.5 * length)
-    throw FrameError("absurd Lpp " + fmt(lpp) + " m for a hull " + fmt(length) + " m long");
-  double x_ap = 0.0;
-  // Ship x = file x after the axis mapping; the AP's file coordinate is along the mapped axis.
-  if (opt.ap) {
-    x_ap = *opt.ap;
-    report.lines.push_back("AP: at longitudinal coordinate " + fmt(x_ap) + " m (given)");
-  } else if (opt.lpp && box.lo.x() < 0.0 && box.hi.x() > 0.0 && std::abs(r.row(0).sum()) == 1.0 &&
-             (opt.axes != "auto" || true)) {
-    // Shipyard files commonly put the origin at the AP; the FP then lies Lpp forward.
-    x_ap = 0.0;
-    const double x_fp = x_ap - lpp;
-    if (x_fp < box.lo.x() - 0.05 * lpp || std::abs(x_fp - wl_fwd) > 0.1 * lpp) {
-      x_ap = wl_aft;
-      report.lines.push_back("AP: at the aft end of the waterline (the file origin is not a plausible AP)");
-    } else {
-      report.lines.push_back("AP: at the file's longitudinal origin");
-    }
-  } else {
-    x_ap = opt.lpp ? wl_aft : wl_aft;
-    report.lines.push_back("AP: at the aft end of the design waterline");
-  }
+    throw FrameError("absurd Lpp " + fmt(lpp) + " m for a hull " + fmt(length) + " m long: give --lpp (m)");
   transform(patches, Eigen::Matrix3d::Identity(), Point3(lpp - x_ap, 0, 0));
 
   HullSurface hull;
