@@ -9,7 +9,9 @@ function(hullopt_test name)
   target_compile_definitions(${name} PRIVATE
     HULLOPT_SHARED_DIR="${HULLOPT_SHARED_DIR}" HULLOPT_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     HULLOPT_BINARY_DIR="${PROJECT_BINARY_DIR}")
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "${ARG_LABELS}")
+  # Escape the list so that gtest_discover_tests keeps every label, not only the first.
+  string(REPLACE ";" "\\;" labels "${ARG_LABELS}")
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "${labels}")
 endfunction()
 
 set(HULLOPT_TEST_MODULES "nurbs;iges;gridgen;rans;selfprop;zigzag;optimizer;app" CACHE STRING

@@ -211,11 +211,10 @@ SurfaceDerivatives derivatives(const Surface& surface, double u, double v, int o
     for (int j = 0; j <= q; ++j) {
       const int jj = sv - q + j;
       const double w = surface.weight(ii, jj);
-      Vec4 pw;
-      pw << w * surface.pole(ii, jj), w;
+      const Point3& pole = surface.pole(ii, jj);
+      const Vec4 pw(w * pole.x(), w * pole.y(), w * pole.z(), w);
       for (int k = 0; k <= d; ++k)
-        for (int l = 0; k + l <= d; ++l)
-          a[k][l] += NU(k, i) * NV(l, j) * pw;
+        for (int l = 0; k + l <= d; ++l) a[k][l] += (NU(k, i) * NV(l, j)) * pw;
     }
   }
   // Rational derivatives, The NURBS Book A4.4.

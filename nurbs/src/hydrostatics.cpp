@@ -26,29 +26,61 @@ struct Domain {
     const int k = bin_untrimmed(p);
     return k < 0 || !inside_trim(trims, {u, v}) ? -1 : k;
   }
+  // Trim edges bucketed on a uniform grid over the parameter rectangle, so that asking whether a
+  // trim crosses a cell looks at nearby edges only.
+  struct Edge {
+    Point2 a, b;
+  };
+  std::vector<std::vector<Edge>> buckets;
+  int grid = 0;
+  double bu0 = 0, bv0 = 0, bdu = 1, bdv = 1;
+  void index_trims() {
+    if (trims.empty()) return;
+    grid = 64;
+    bu0 = s.u_min();
+    bv0 = s.v_min();
+    bdu = (s.u_max() - s.u_min()) / grid;
+    bdv = (s.v_max() - s.v_min()) / grid;
+    buckets.assign(static_cast<size_t>(grid * grid), {});
+    for (const TrimPolygon& poly : trims) {
+      const size_t n = poly.points.size();
+      for (size_t i = 0, j = n - 1; i < n; j = i++) {
+        const Edge e{poly.points[j], poly.points[i]};
+        const auto [i0, j0] = bucket(std::min(e.a.x(), e.b.x()), std::min(e.a.y(), e.b.y()));
+        const auto [i1, j1] = bucket(std::max(e.a.x(), e.b.x()), std::max(e.a.y(), e.b.y()));
+        for (int bi = i0; bi <= i1; ++bi)
+          for (int bj = j0; bj <= j1; ++bj) buckets[static_cast<size_t>(bi * grid + bj)].push_back(e);
+      }
+    }
+  }
+  [[nodiscard]] std::pair<int, int> bucket(double u, double v) const {
+    return {std::clamp(static_cast<int>(std::floor((u - bu0) / bdu)), 0, grid - 1),
+            std::clamp(static_cast<int>(std::floor((v - bv0) / bdv)), 0, grid - 1)};
+  }
   // Does any trim edge pass through the cell?
   [[nodiscard]] bool trim_crosses(double u0, double u1, double v0, double v1) const {
     const auto orient = [](const Point2& p, const Point2& q, const Point2& r) {
       return (q.x() - p.x()) * (r.y() - p.y()) - (q.y() - p.y()) * (r.x() - p.x());
     };
-    for (const TrimPolygon& poly : trims) {
-      const size_t n = poly.points.size();
-      for (size_t i = 0, j = n - 1; i < n; j = i++) {
-        const Point2& a = poly.points[j];
-        const Point2& b = poly.points[i];
-        if (std::max(a.x(), b.x()) < u0 || std::min(a.x(), b.x()) > u1 || std::max(a.y(), b.y()) < v0 ||
-            std::min(a.y(), b.y()) > v1)
-          continue;
-        const auto in_cell = [&](const Point2& q) { return q.x() >= u0 && q.x() <= u1 && q.y() >= v0 && q.y() <= v1; };
-        if (in_cell(a) || in_cell(b)) return true;
-        const auto crosses = [&](const Point2& c, const Point2& d) {
-          const double o1 = orient(a, b, c), o2 = orient(a, b, d), o3 = orient(c, d, a), o4 = orient(c, d, b);
-          return ((o1 > 0) != (o2 > 0)) && ((o3 > 0) != (o4 > 0));
-        };
-        const Point2 c00(u0, v0), c10(u1, v0), c11(u1, v1), c01(u0, v1);
-        if (crosses(c00, c10) || crosses(c10, c11) || crosses(c11, c01) || crosses(c01, c00)) return true;
-      }
-    }
+    const auto [i0, j0] = bucket(u0, v0);
+    const auto [i1, j1] = bucket(u1, v1);
+    for (int bi = i0; bi <= i1; ++bi)
+      for (int bj = j0; bj <= j1; ++bj)
+        for (const Edge& e : buckets[static_cast<size_t>(bi * grid + bj)]) {
+          const Point2& a = e.a;
+          const Point2& b = e.b;
+          if (std::max(a.x(), b.x()) < u0 || std::min(a.x(), b.x()) > u1 || std::max(a.y(), b.y()) < v0 ||
+              std::min(a.y(), b.y()) > v1)
+            continue;
+          const auto in_cell = [&](const Point2& q) { return q.x() >= u0 && q.x() <= u1 && q.y() >= v0 && q.y() <= v1; };
+          if (in_cell(a) || in_cell(b)) return true;
+          const auto crosses = [&](const Point2& c, const Point2& d) {
+            const double o1 = orient(a, b, c), o2 = orient(a, b, d), o3 = orient(c, d, a), o4 = orient(c, d, b);
+            return ((o1 > 0) != (o2 > 0)) && ((o3 > 0) != (o4 > 0));
+          };
+          const Point2 c00(u0, v0), c10(u1, v0), c11(u1, v1), c01(u0, v1);
+          if (crosses(c00, c10) || crosses(c10, c11) || crosses(c11, c01) || crosses(c01, c00)) return true;
+        }
     return false;
   }
 };
@@ -233,6 +265,7 @@ void accumulate_untrimmed(const Domain& dom, double u0, double u1, double v0, do
 void integrate_trimmed_cell(const Domain& dom, double u0, double u1, double v0, double v1,
                             const HydrostaticsOptions& opt, HullIntegrals* out) {
   const GaussRule& g = gauss_legendre(opt.gauss_points);
+  const double cell = std::hypot(u1 - u0, v1 - v0);
   for (const TrimPolygon& poly : dom.trims) {
     double area2 = 0.0;  // twice the signed area: orientation of the loop
     for (size_t i = 0, j = poly.points.size() - 1; i < poly.points.size(); j = i++)
@@ -245,8 +278,11 @@ void integrate_trimmed_cell(const Domain& dom, double u0, double u1, double v0, 
       const Point2& b = piece[(i + 1) % n];
       const double dv = b.y() - a.y();
       if (dv == 0.0) continue;
-      for (size_t k = 0; k < g.nodes.size(); ++k) {
-        const double t = 0.5 * (1.0 + g.nodes[k]);
+      // F varies on the scale of the cell: a short edge of the flattened trim needs few nodes.
+      const int nt = std::clamp(static_cast<int>(std::ceil(opt.gauss_points * (b - a).norm() / cell)), 2, opt.gauss_points);
+      const GaussRule& gt = gauss_legendre(nt);
+      for (size_t k = 0; k < gt.nodes.size(); ++k) {
+        const double t = 0.5 * (1.0 + gt.nodes[k]);
         const double u = a.x() + t * (b.x() - a.x()), v = a.y() + t * dv;
         const double hs = 0.5 * (u - u0);
         if (hs == 0.0) continue;
@@ -255,7 +291,7 @@ void integrate_trimmed_cell(const Domain& dom, double u0, double u1, double v0, 
           const SurfaceDerivatives d = derivatives(dom.s, su, v, 1);
           const int bin = dom.bin_untrimmed(d.s);
           if (bin < 0) continue;
-          add_point(d, sign * 0.5 * g.weights[k] * dv * g.weights[m] * hs, out[bin]);
+          add_point(d, sign * 0.5 * gt.weights[k] * dv * g.weights[m] * hs, out[bin]);
         }
       }
     }
@@ -286,7 +322,7 @@ void accumulate(const Domain& dom, double u0, double u1, double v0, double v1, i
   if (!dom.trims.empty() && !inside_trim(dom.trims, {0.5 * (u0 + u1), 0.5 * (v0 + v1)})) return;
   // From here the cell lies wholly inside the trim: only the waterline and the x bins cut it.
   static const std::vector<TrimPolygon> none;
-  const Domain untrimmed{dom.s, none, dom.x_from, dom.x_to, dom.x_split};
+  const Domain untrimmed{dom.s, none, dom.x_from, dom.x_to, dom.x_split, {}, 0, 0, 0, 1, 1};
   accumulate_untrimmed(untrimmed, u0, u1, v0, v1, depth, opt, out);
 }
 
@@ -343,16 +379,25 @@ std::array<HullIntegrals, 2> integrate_split(const HullSurface& hull, double x_f
   for (const Patch& patch : hull.patches) {
     const Surface& s = patch.surface;
     const auto trims = trim_polygons(patch);
-    const Domain dom{s, trims, x_from, x_to, x_split};
+    Domain dom{s, trims, x_from, x_to, x_split, {}, 0, 0, 0, 1, 1};
+    dom.index_trims();
+    const auto count_spans = [](const std::vector<double>& k, int degree) {
+      int n = 0;
+      for (size_t i = static_cast<size_t>(degree); i + 1 < k.size() - static_cast<size_t>(degree); ++i) n += k[i + 1] > k[i];
+      return n;
+    };
+    const int spans_u = count_spans(s.knots_u, s.degree_u), spans_v = count_spans(s.knots_v, s.degree_v);
     const auto pu = static_cast<size_t>(s.degree_u), pv = static_cast<size_t>(s.degree_v);
     for (size_t i = pu; i + 1 < s.knots_u.size() - pu; ++i) {
       if (s.knots_u[i + 1] <= s.knots_u[i]) continue;
       for (size_t j = pv; j + 1 < s.knots_v.size() - pv; ++j) {
         if (s.knots_v[j + 1] <= s.knots_v[j]) continue;
-        // Two sub-cells per span and direction resolve the Gauss rule on long spans.
-        for (int a = 0; a < 2; ++a)
-          for (int b = 0; b < 2; ++b) {
-            const double du = (s.knots_u[i + 1] - s.knots_u[i]) / 2, dv = (s.knots_v[j + 1] - s.knots_v[j]) / 2;
+        // Patches with few spans get two sub-cells per span and direction (a long span holds more
+        // shape than one Gauss rule resolves); finely knotted patches one cell per span.
+        const int nu = spans_u < 8 ? 2 : 1, nv = spans_v < 8 ? 2 : 1;
+        for (int a = 0; a < nu; ++a)
+          for (int b = 0; b < nv; ++b) {
+            const double du = (s.knots_u[i + 1] - s.knots_u[i]) / nu, dv = (s.knots_v[j + 1] - s.knots_v[j]) / nv;
             accumulate(dom, s.knots_u[i] + a * du, s.knots_u[i] + (a + 1) * du, s.knots_v[j] + b * dv,
                        s.knots_v[j] + (b + 1) * dv, 0, opt, total.data());
           }
@@ -399,12 +444,29 @@ std::vector<std::vector<Point3>> waterline_curves(const HullSurface& hull, doubl
   return out;
 }
 
+namespace {
+
+double sectional_area_with(const HullSurface& hull, const std::vector<std::vector<TrimPolygon>>& trims, double x,
+                           int resolution, double chord_tolerance);
+
+}  // namespace
+
 double sectional_area(const HullSurface& hull, double x, int resolution, double chord_tolerance) {
+  std::vector<std::vector<TrimPolygon>> trims;
+  for (const Patch& p : hull.patches) trims.push_back(trim_polygons(p));
+  return sectional_area_with(hull, trims, x, resolution, chord_tolerance);
+}
+
+namespace {
+
+double sectional_area_with(const HullSurface& hull, const std::vector<std::vector<TrimPolygon>>& trims, double x,
+                           int resolution, double chord_tolerance) {
   // Green's theorem in the section plane: A = ∮ y n_y ds over the outward-oriented contour; the
   // centreplane (y = 0) and the waterline (n_y = 0) add nothing, so the hull contour suffices.
   double area = 0.0;
-  for (const Patch& p : hull.patches)
-    for (const SectionPolyline& pl : plane_section(p, {{x, 0, 0}, {1, 0, 0}}, resolution, chord_tolerance))
+  for (size_t pi = 0; pi < hull.patches.size(); ++pi)
+    for (const SectionPolyline& pl :
+         plane_section(hull.patches[pi], {{x, 0, 0}, {1, 0, 0}}, resolution, chord_tolerance, &trims[pi]))
       for (size_t k = 1; k < pl.points.size(); ++k) {
         Point3 a = pl.points[k - 1], b = pl.points[k];
         if (a.z() > 0 && b.z() > 0) continue;
@@ -423,7 +485,11 @@ double sectional_area(const HullSurface& hull, double x, int resolution, double 
   return hull.half_body ? 2.0 * area : area;
 }
 
+}  // namespace
+
 Hydrostatics hydrostatics(const HullSurface& hull, const HydrostaticsOptions& opt) {
+  std::vector<std::vector<TrimPolygon>> trims;
+  for (const Patch& p : hull.patches) trims.push_back(trim_polygons(p));
   constexpr double inf = std::numeric_limits<double>::infinity();
   const double L = hull.lpp, mid = 0.5 * L;
   const auto halves = integrate_split(hull, -inf, inf, mid, opt);
@@ -441,7 +507,7 @@ Hydrostatics hydrostatics(const HullSurface& hull, const HydrostaticsOptions& op
   h.beam = 2.0 * max_half_breadth(hull);  // symmetric hull: beam = twice the starboard half-breadth
   h.waterplane_area = all.waterplane;
   h.lcf = all.waterplane_moment_x / all.waterplane;
-  h.midship_area = sectional_area(hull, mid, opt.section_resolution);
+  h.midship_area = sectional_area_with(hull, trims, mid, opt.section_resolution, 1e-9);
   const double T = hull.draft, B = h.beam;
   h.cb = h.volume / (L * B * T);
   h.cm = h.midship_area / (B * T);
@@ -454,7 +520,8 @@ Hydrostatics hydrostatics(const HullSurface& hull, const HydrostaticsOptions& op
   // Parallel middle body: bisection on A(x)/A_M = 1 - tol from midship outwards.
   const auto full = [&](double x) {
     // A coarser chord tolerance suffices to compare against 1 - pmb_tolerance.
-    return sectional_area(hull, x, opt.section_resolution, 1e-6) >= (1.0 - opt.pmb_tolerance) * h.midship_area;
+    return sectional_area_with(hull, trims, x, opt.section_resolution, 1e-6) >=
+           (1.0 - opt.pmb_tolerance) * h.midship_area;
   };
   const auto edge = [&](double outer) {
     if (!full(mid)) return mid;

@@ -30,7 +30,7 @@ struct Crossing {
 }  // namespace
 
 std::vector<SectionPolyline> plane_section(const Patch& patch, const Plane& plane, int resolution,
-                                           double refine_tolerance) {
+                                           double refine_tolerance, const std::vector<TrimPolygon>* trims) {
   const Surface& s = patch.surface;
   const Point3 n = plane.normal.normalized();
   const auto us = grid_params(s.knots_u, s.degree_u, resolution);
@@ -82,7 +82,9 @@ std::vector<SectionPolyline> plane_section(const Patch& patch, const Plane& plan
     }
     return d;
   };
-  const auto polygons = trim_polygons(patch);
+  std::vector<TrimPolygon> own;
+  if (!trims) own = trim_polygons(patch);
+  const std::vector<TrimPolygon>& polygons = trims ? *trims : own;
   const auto dist = [&](double u, double v) { return (point(s, u, v) - plane.origin).dot(n); };
 
   // Crossings on grid edges, keyed by edge: (i, j, 0) along u from (i,j), (i, j, 1) along v.

@@ -29,16 +29,32 @@ std::vector<double> sample_params(const std::vector<double>& knots, int degree) 
 SurfaceProjection project(const Surface& surface, const Point3& p, double tolerance) {
   const auto us = sample_params(surface.knots_u, surface.degree_u);
   const auto vs = sample_params(surface.knots_v, surface.degree_v);
-  // Keep a few best starts: Newton from the nearest sample can land in a local minimum.
+  // Newton from every discrete local minimum of the sampled distance (the nearest sample alone can
+  // sit in the basin of a local minimum when the point is far from the surface), best first.
   struct Start {
     double d2, u, v;
   };
+  const size_t nu = us.size(), nv = vs.size();
+  std::vector<double> d2(nu * nv);
+  for (size_t i = 0; i < nu; ++i)
+    for (size_t j = 0; j < nv; ++j) d2[i * nv + j] = (point(surface, us[i], vs[j]) - p).squaredNorm();
   std::vector<Start> starts;
-  for (double u : us)
-    for (double v : vs) starts.push_back({(point(surface, u, v) - p).squaredNorm(), u, v});
-  const size_t keep = std::min<size_t>(4, starts.size());
-  std::partial_sort(starts.begin(), starts.begin() + static_cast<long>(keep), starts.end(),
-                    [](const Start& a, const Start& b) { return a.d2 < b.d2; });
+  for (size_t i = 0; i < nu; ++i)
+    for (size_t j = 0; j < nv; ++j) {
+      bool minimum = true;
+      for (int di = -1; di <= 1 && minimum; ++di)
+        for (int dj = -1; dj <= 1; ++dj) {
+          const long ii = static_cast<long>(i) + di, jj = static_cast<long>(j) + dj;
+          if ((di == 0 && dj == 0) || ii < 0 || jj < 0 || ii >= static_cast<long>(nu) || jj >= static_cast<long>(nv)) continue;
+          if (d2[static_cast<size_t>(ii) * nv + static_cast<size_t>(jj)] < d2[i * nv + j]) {
+            minimum = false;
+            break;
+          }
+        }
+      if (minimum) starts.push_back({d2[i * nv + j], us[i], vs[j]});
+    }
+  std::sort(starts.begin(), starts.end(), [](const Start& a, const Start& b) { return a.d2 < b.d2; });
+  const size_t keep = std::min<size_t>(16, starts.size());
 
   const double u0 = surface.u_min(), u1 = surface.u_max();
   const double v0 = surface.v_min(), v1 = surface.v_max();
@@ -46,7 +62,7 @@ SurfaceProjection project(const Surface& surface, const Point3& p, double tolera
   best.distance = std::numeric_limits<double>::infinity();
   for (size_t s = 0; s < keep; ++s) {
     double u = starts[s].u, v = starts[s].v;
-    for (int iter = 0; iter < 50; ++iter) {
+    for (int iter = 0; iter < 100; ++iter) {
       const SurfaceDerivatives d = derivatives(surface, u, v, 2);
       const Point3 r = d.s - p;
       const double f = r.dot(d.su), g = r.dot(d.sv);
@@ -62,6 +78,18 @@ SurfaceProjection project(const Surface& surface, const Point3& p, double tolera
         // Not locally convex: a gradient step scaled by the metric.
         du = -f / std::max(d.su.squaredNorm(), 1e-300);
         dv = -g / std::max(d.sv.squaredNorm(), 1e-300);
+      }
+      // On a bound with the step pointing out: hold that coordinate, Newton in the other alone.
+      const bool hold_u = (u <= u0 && du < 0) || (u >= u1 && du > 0);
+      const bool hold_v = (v <= v0 && dv < 0) || (v >= v1 && dv > 0);
+      if (hold_u && !hold_v) {
+        du = 0.0;
+        dv = a22 > 0 ? -g / a22 : -g / std::max(d.sv.squaredNorm(), 1e-300);
+      } else if (hold_v && !hold_u) {
+        dv = 0.0;
+        du = a11 > 0 ? -f / a11 : -f / std::max(d.su.squaredNorm(), 1e-300);
+      } else if (hold_u && hold_v) {
+        du = dv = 0.0;
       }
       const double un = std::clamp(u + du, u0, u1);
       const double vn = std::clamp(v + dv, v0, v1);

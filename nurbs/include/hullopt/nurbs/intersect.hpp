@@ -25,7 +25,9 @@ struct SectionPolyline {
 // with every crossing solved onto the plane along the cell edge; pieces outside the trim are
 // dropped. Chords are then bisected (new points solved onto the plane) until no chord deviates
 // from the curve by more than refine_tolerance x the patch size (0: no refinement).
+// `trims`: the patch's trim_polygons when the caller has them already (many sections of one hull).
 std::vector<SectionPolyline> plane_section(const Patch& patch, const Plane& plane, int resolution = 8,
-                                           double refine_tolerance = 0.0);
+                                           double refine_tolerance = 0.0,
+                                           const std::vector<TrimPolygon>* trims = nullptr);
 
 }  // namespace hullopt::nurbs
