@@ -254,7 +254,7 @@ HullSurface to_ship_frame(std::vector<Patch> patches, const FrameOptions& opt, F
   } else if (opt.draft) {
     z_wl = keel + *opt.draft;
     report.lines.push_back("waterline: keel at " + fmt(keel) + " m + draft " + fmt(*opt.draft) + " m (given)");
-  } else if (keel < 0.0 && box.hi.z() > 0.0) {
+  } else if (keel < -0.05 * (box.hi.z() - keel) && box.hi.z() > 0.0) {
     z_wl = 0.0;
     report.lines.push_back("waterline: z = 0 of the file (keel below and hull above it, ship frame)");
   } else {
