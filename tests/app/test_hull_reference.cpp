@@ -29,6 +29,9 @@ struct Reference {
   double occt_area;   // OCCT's default-precision area of the trimmed faces below the DWL (physics.md §11)
 };
 
+// Readable test names in ctest instead of the parameter's bytes.
+void PrintTo(const Reference& r, std::ostream* os) { *os << r.file; }
+
 std::filesystem::path shared_file(const char* name) { return std::filesystem::path(HULLOPT_SHARED_DIR) / "reference/hulls" / name; }
 
 nurbs::HullSurface load(const Reference& ref, nurbs::FrameReport& report) {
