@@ -46,6 +46,7 @@ struct RunConfig {
   std::uint64_t seed = 1;
   std::string on_failure = "infeasible";
   double fd_step = 1e-6;
+  std::string fd_scheme = "central";
   std::string x0;
 
   json to_json() const {
@@ -64,6 +65,7 @@ struct RunConfig {
                 {"seed", seed},
                 {"on_failure", on_failure},
                 {"fd_step", fd_step},
+                {"fd_scheme", fd_scheme},
                 {"x0", x0}};
   }
   static RunConfig from_json(const json& j) {
@@ -83,6 +85,7 @@ struct RunConfig {
     j.at("seed").get_to(c.seed);
     j.at("on_failure").get_to(c.on_failure);
     j.at("fd_step").get_to(c.fd_step);
+    j.at("fd_scheme").get_to(c.fd_scheme);
     j.at("x0").get_to(c.x0);
     return c;
   }
@@ -95,7 +98,7 @@ struct Args {
   bool as_json = false;
   int workers = 1;
   double timeout_s = 0.0;
-  std::string csv_dir, svg, ref_point, workdir;
+  std::string csv_dir, svg, ref_point, workdir, pick_weights;
   bool keep_runs = false;
   int delay_ms = 0;
   bool mpi = false;
@@ -185,6 +188,7 @@ void check_resume(const RunConfig& stored, const RunConfig& given, const CLI::Ap
                                                        {"--seed", "seed"},
                                                        {"--on-failure", "on_failure"},
                                                        {"--fd-step", "fd_step"},
+                                                       {"--fd-scheme", "fd_scheme"},
                                                        {"--x0", "x0"}};
   for (const auto& [flag, key] : flags) {
     if (cmd.count(flag) == 0) continue;
@@ -204,6 +208,8 @@ json vec_json(const Vec& v) {
 
 // Fills in the algorithm's defaults, so that the stored config is complete.
 void fill_defaults(RunConfig& c, const CLI::App& cmd) {
+  if (c.fd_scheme != "central" && c.fd_scheme != "forward")
+    throw UserError(fmt::format("--fd-scheme '{}': use central or forward", c.fd_scheme));
   if (c.algorithm != "moga" && c.algorithm != "nsga2" && c.algorithm != "sqp")
     throw UserError(fmt::format("--algorithm '{}': use moga, nsga2 or sqp", c.algorithm));
   const bool has_pop = cmd.count("--pop") > 0, has_gens = cmd.count("--gens") > 0;
@@ -373,6 +379,10 @@ void run(Args& a, const CLI::App& cmd) {
     if (c.algorithm == "sqp") {
       opt::SqpOptions o;
       o.fd_step = c.fd_step;
+      if (c.fd_scheme == "forward")
+        o.scheme = opt::FdScheme::forward;
+      else if (c.fd_scheme != "central")
+        throw UserError(fmt::format("--fd-scheme '{}': use central or forward", c.fd_scheme));
       o.max_evaluations = c.budget;
       if (!c.x0.empty()) o.x0 = parse_list(c.x0, "--x0");
       const auto r = opt::sqp(p, o, study.batch_fn());
@@ -421,6 +431,15 @@ void run(Args& a, const CLI::App& cmd) {
       if (!front.empty()) {
         const auto& pick = r.pareto[opt::pick_nearest_utopia(front)];
         out["pick"] = {{"x", vec_json(pick.x)}, {"f", vec_json(pick.f)}};
+        if (!a.pick_weights.empty()) {
+          const Vec w = parse_list(a.pick_weights, "--pick-weights");
+          if (w.size() != p.n_obj)
+            throw UserError(fmt::format(
+                "--pick-weights has {} values, the problem has {} objectives", w.size(), p.n_obj));
+          const auto& wp = r.pareto[opt::pick_weighted(front, w)];
+          out["pick_weighted"] = {
+              {"x", vec_json(wp.x)}, {"f", vec_json(wp.f)}, {"weights", vec_json(w)}};
+        }
       }
     }
   } catch (const std::invalid_argument& e) {
@@ -503,6 +522,9 @@ void add_optimizer_commands(CLI::App& app) {
       ->capture_default_str();
   cmd->add_option("--fd-step", c.fd_step, "sqp: relative central-difference step")
       ->capture_default_str();
+  cmd->add_option("--fd-scheme", c.fd_scheme,
+                  "sqp: central (second order, the paper's) or forward differences")
+      ->capture_default_str();
   cmd->add_option("--x0", c.x0, "sqp: starting point, comma-separated");
   cmd->add_option("--db", args->db, "Study database (SQLite), created or resumed")->required();
   cmd->add_flag("--resume", args->resume, "Continue the study in --db where it stopped");
@@ -511,6 +533,9 @@ void add_optimizer_commands(CLI::App& app) {
   cmd->add_option("--timeout", args->timeout_s, "Per-evaluation timeout in seconds (0: none)");
   cmd->add_option("--csv", args->csv_dir, "Write evaluations.csv and pareto.csv into this folder");
   cmd->add_option("--svg", args->svg, "Write a plot of the front (two objectives) to this file");
+  cmd->add_option("--pick-weights", args->pick_weights,
+                  "Also pick the Pareto design with the smallest weighted sum of normalized "
+                  "objectives (comma-separated weights)");
   cmd->add_option("--ref-point", args->ref_point, "Hypervolume reference point, comma-separated");
   cmd->add_option("--workdir", args->workdir,
                   "exec: folder for per-evaluation run folders (default: next to --db)");

@@ -17,7 +17,9 @@
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <optional>
-#include <regex>
+#include <cctype>
+#include <optional>
+#include <string_view>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -48,33 +50,73 @@ struct TestSpec {
   std::string text = "10/10";
 };
 
+// A non-negative decimal number filling the whole (trimmed) text, or nothing.
+std::optional<double> number(std::string_view text, bool allow_sign = false) {
+  while (!text.empty() && std::isspace(static_cast<unsigned char>(text.front()))) text.remove_prefix(1);
+  while (!text.empty() && std::isspace(static_cast<unsigned char>(text.back()))) text.remove_suffix(1);
+  if (text.empty()) return std::nullopt;
+  size_t k = 0;
+  if (allow_sign && (text[0] == '+' || text[0] == '-')) ++k;
+  bool digits = false, dot = false;
+  for (; k < text.size(); ++k) {
+    if (std::isdigit(static_cast<unsigned char>(text[k]))) {
+      digits = true;
+    } else if (text[k] == '.' && !dot && digits) {
+      dot = true;
+    } else {
+      return std::nullopt;
+    }
+  }
+  if (!digits) return std::nullopt;
+  return std::stod(std::string(text));
+}
+
 TestSpec parse_test(const std::string& s) {
-  static const std::regex zig(R"(^\s*(\d+(?:\.\d*)?)\s*/\s*(\d+(?:\.\d*)?)\s*$)");
-  static const std::regex turn(R"(^\s*turn\s*:\s*([+-]?\d+(?:\.\d*)?)\s*$)");
-  static const std::regex straight(R"(^\s*straight(?:\s*:\s*(\d+(?:\.\d*)?))?\s*$)");
-  std::smatch m;
   TestSpec t;
   t.text = s;
-  if (std::regex_match(s, m, zig)) {
-    t.kind = TestSpec::zigzag;
-    t.delta_deg = std::stod(m[1]);
-    t.psi_deg = std::stod(m[2]);
-    if (t.delta_deg <= 0.0 || t.psi_deg <= 0.0) {
-      throw UserError("--test '" + s + "': zigzag angles must be positive, e.g. 10/10");
+  const std::string_view v(s);
+  const auto trimmed_starts = [&](std::string_view word) {
+    size_t k = v.find_first_not_of(" \t");
+    return k != std::string_view::npos && v.substr(k, word.size()) == word ? k + word.size() : std::string_view::npos;
+  };
+  if (const size_t slash = v.find('/'); slash != std::string_view::npos) {
+    const auto d = number(v.substr(0, slash)), p = number(v.substr(slash + 1));
+    if (d && p) {
+      t.kind = TestSpec::zigzag;
+      t.delta_deg = *d;
+      t.psi_deg = *p;
+      if (t.delta_deg <= 0.0 || t.psi_deg <= 0.0)
+        throw UserError("--test '" + s + "': zigzag angles must be positive, e.g. 10/10");
+      return t;
     }
-  } else if (std::regex_match(s, m, turn)) {
-    t.kind = TestSpec::turn;
-    t.delta_deg = std::stod(m[1]);
-    if (t.delta_deg == 0.0) throw UserError("--test '" + s + "': turning needs a rudder angle");
-  } else if (std::regex_match(s, m, straight)) {
-    t.kind = TestSpec::straight;
-    if (m[1].matched) t.seconds = std::stod(m[1]);
-  } else {
-    throw UserError("--test '" + s +
-                    "': expected a zigzag δ/ψ (10/10, 20/20, ...), turn:ANGLE (turn:35) or "
-                    "straight[:SECONDS]");
+  } else if (const size_t after = trimmed_starts("turn"); after != std::string_view::npos) {
+    const size_t colon = v.find(':', after);
+    if (colon != std::string_view::npos && v.substr(after, colon - after).find_first_not_of(" \t") == std::string_view::npos) {
+      if (const auto d = number(v.substr(colon + 1), true)) {
+        t.kind = TestSpec::turn;
+        t.delta_deg = *d;
+        if (t.delta_deg == 0.0) throw UserError("--test '" + s + "': turning needs a rudder angle");
+        return t;
+      }
+    }
+  } else if (const size_t after2 = trimmed_starts("straight"); after2 != std::string_view::npos) {
+    const std::string_view rest = v.substr(after2);
+    if (rest.find_first_not_of(" \t") == std::string_view::npos) {
+      t.kind = TestSpec::straight;
+      return t;
+    }
+    const size_t colon = rest.find(':');
+    if (colon != std::string_view::npos && rest.substr(0, colon).find_first_not_of(" \t") == std::string_view::npos) {
+      if (const auto secs = number(rest.substr(colon + 1))) {
+        t.kind = TestSpec::straight;
+        t.seconds = *secs;
+        return t;
+      }
+    }
   }
-  return t;
+  throw UserError("--test '" + s +
+                  "': expected a zigzag δ/ψ (10/10, 20/20, ...), turn:ANGLE (turn:35) or "
+                  "straight[:SECONDS]");
 }
 
 zz::Ship load_ship(const std::string& spec) {

@@ -1,7 +1,8 @@
 #include "hullopt/app/hull_io.hpp"
 
 #include <cmath>
-#include <regex>
+#include <cstdlib>
+#include <string_view>
 
 #include "hullopt/app/commands.hpp"
 #include "hullopt/iges/iges.hpp"
@@ -22,6 +23,21 @@ void add_hull_options(CLI::App& cmd, HullOptions& o) {
 }
 
 namespace {
+
+// hullopt's own start-section record "hullopt ship-frame lpp=L draft=T": (Lpp, draft) if present.
+std::optional<std::pair<double, double>> ship_frame_record(const std::string& text) {
+  const std::string tag = "hullopt ship-frame lpp=";
+  const size_t at = text.find(tag);
+  if (at == std::string::npos) return std::nullopt;
+  const char* p = text.c_str() + at + tag.size();
+  char* end = nullptr;
+  const double lpp = std::strtod(p, &end);
+  if (end == p || std::string_view(end).substr(0, 7) != " draft=") return std::nullopt;
+  p = end + 7;
+  const double draft = std::strtod(p, &end);
+  if (end == p || !(lpp > 0.0) || !(draft > 0.0)) return std::nullopt;
+  return std::pair{lpp, draft};
+}
 
 double unit_scale(const std::string& unit) {
   if (unit == "m") return 1.0;
@@ -63,14 +79,12 @@ LoadedHull load_hull(const std::filesystem::path& file, const HullOptions& o) {
                               : nurbs::FrameOptions::Body::automatic;
   // Hulls written by hullopt carry their frame in the file: ship frame, Lpp and draft.
   std::optional<double> file_draft;
-  if (!model.description.empty()) {
-    static const std::regex meta(R"(hullopt ship-frame lpp=([0-9.eE+-]+) draft=([0-9.eE+-]+))");
-    std::smatch match;
-    if (std::regex_search(model.description, match, meta)) {
-      if (!f.lpp) f.lpp = std::stod(match[1]);
+  if (const auto meta = ship_frame_record(model.description)) {
+    {
+      if (!f.lpp) f.lpp = meta->first;
       if (!f.draft && !f.waterline) {
         f.waterline = 0.0;
-        file_draft = std::stod(match[2]);
+        file_draft = meta->second;
       }
       if (f.axes == "auto") f.axes = "x,y,z";
       if (!f.ap) f.ap = *f.lpp;
