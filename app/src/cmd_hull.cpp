@@ -164,6 +164,32 @@ void add_hull_commands(CLI::App& app) {
       std::printf("wrote %s\n", out->c_str());
     });
   }
+  {  // compare
+    auto* cmd = hull->add_subcommand("compare", "Body plans and sectional-area curves of several hulls overlaid (SVG)");
+    auto files = std::make_shared<std::vector<std::string>>();
+    auto out = std::make_shared<std::string>();
+    auto opts = std::make_shared<HullOptions>();
+    cmd->add_option("FILES", *files, "Two or more IGES hull files")->required()->expected(2, 16);
+    cmd->add_option("-o,--output", *out, "Output SVG file")->required();
+    add_hull_options(*cmd, *opts);
+    cmd->callback([=] {
+      static const char* colours[] = {"#1f4e79", "#c0392b", "#27ae60", "#8e44ad", "#d35400", "#16a085"};
+      std::vector<LoadedHull> loaded;
+      loaded.reserve(files->size());
+      for (const auto& f : *files) loaded.push_back(load_hull(f, *opts));
+      std::vector<HullDrawing> drawings;
+      for (size_t k = 0; k < loaded.size(); ++k) {
+        HullDrawing d;
+        d.hull = &loaded[k].hull;
+        d.hydrostatics = nurbs::hydrostatics(loaded[k].hull);
+        d.label = loaded[k].hull.name;
+        d.colour = colours[k % 6];
+        drawings.push_back(d);
+      }
+      write_bodyplan_svg(*out, drawings);
+      std::printf("wrote %s\n", out->c_str());
+    });
+  }
   {  // generate
     auto* cmd = hull->add_subcommand("generate", "Build a parametric VLCC-type tanker parent hull (IGES, ship frame)");
     auto p = std::make_shared<nurbs::TankerParameters>();

@@ -70,10 +70,11 @@ struct Shape {
       return {e, e};
     }
     if (x < xa) return {n, n};
-    const double x_stern = 1.02 * L;  // aft of every point of the hull
-    const double s = std::clamp((x - xa) / (x_stern - xa), 0.0, 1.0);
+    // From the parallel middle body to the boss end; constant aft of it (smoothstep has zero
+    // slope at both ends, so the exponents stay C1 along the length).
+    const double s = std::clamp((x - xa) / (P.boss_end * L - xa), 0.0, 1.0);
     const double p_end = 1.25 + (4.0 - 1.25) * stern, q_end = 1.15 + (2.6 - 1.15) * stern;
-    const double w = 1.0 - s * s * s;
+    const double w = 1.0 - s * s * (3.0 - 2.0 * s);  // smoothstep: zero slope at both ends
     return {p_end + (n - p_end) * w, q_end + (n - q_end) * w};
   }
   // Waterline half-breadth factor along a level: 0 at the end, 1 on the parallel middle body.
