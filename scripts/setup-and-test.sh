@@ -15,4 +15,6 @@ cmake -S "$root" -B "$root/build-asan" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInf
   -DHULLOPT_BUILD_BENCH=OFF >/dev/null
 cmake --build "$root/build-asan" --parallel "$jobs"
 export ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
+# OCCT leaks a little at start-up (docs/iges.md); its suppression summary must not mix into output.
+export LSAN_OPTIONS=print_suppressions=0
 ctest --test-dir "$root/build-asan" --output-on-failure --parallel "$jobs" --timeout 900 --label-exclude slow

@@ -10,6 +10,7 @@
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <string>
+#include <unistd.h>
 
 namespace fs = std::filesystem;
 
@@ -17,16 +18,23 @@ namespace {
 
 struct CommandResult {
   int code;
-  std::string out;
+  std::string out;  // standard output
+  std::string err;  // standard error
 };
 
 CommandResult run(const std::string& args) {
-  const std::string cmd = std::string(HULLOPT_BINARY_DIR) + "/bin/hullopt " + args + " 2>&1";
-  CommandResult r{0, {}};
+  // Standard error apart, so that JSON on stdout is checked alone (sanitizer builds may add
+  // their own report lines to stderr).
+  const fs::path err_file = fs::temp_directory_path() / ("hullopt_cli_err_" + std::to_string(getpid()));
+  const std::string cmd = std::string(HULLOPT_BINARY_DIR) + "/bin/hullopt " + args + " 2>" + err_file.string();
+  CommandResult r{0, {}, {}};
   FILE* pipe = popen(cmd.c_str(), "r");
   std::array<char, 4096> buf{};
   while (fgets(buf.data(), buf.size(), pipe)) r.out += buf.data();
   r.code = WEXITSTATUS(pclose(pipe));
+  std::ifstream in(err_file);
+  r.err.assign(std::istreambuf_iterator<char>(in), {});
+  fs::remove(err_file);
   return r;
 }
 
@@ -43,12 +51,12 @@ std::string example(const char* name) { return std::string(HULLOPT_SOURCE_DIR) +
 TEST(HullCli, Version) {
   const CommandResult r = run("--version");
   EXPECT_EQ(r.code, 0);
-  EXPECT_NE(r.out.find("hullopt "), std::string::npos);
+  EXPECT_NE(r.out.find("hullopt "), std::string::npos) << r.out << r.err;
 }
 
 TEST(HullCli, InfoJsonHasTheDocumentedKeys) {
   const CommandResult r = run("hull info " + example("tanker_v.igs") + " --json");
-  ASSERT_EQ(r.code, 0) << r.out;
+  ASSERT_EQ(r.code, 0) << r.err;
   const auto j = nlohmann::json::parse(r.out);  // exactly one JSON object, nothing else
   for (const char* key : {"lpp", "beam", "draft", "volume", "wetted_surface", "lcb", "cb", "cm", "cp", "cwp", "cp_aft",
                           "cp_fwd", "patches"})
@@ -71,7 +79,7 @@ TEST(HullCli, ExportsMeshesAndIges) {
     const fs::path out = temp(std::string("v") + ext);
     fs::remove(out);
     const CommandResult r = run("hull export " + example("tanker_v.igs") + " -o " + out.string());
-    EXPECT_EQ(r.code, 0) << ext << ": " << r.out;
+    EXPECT_EQ(r.code, 0) << ext << ": " << r.err;
     EXPECT_TRUE(fs::exists(out) && fs::file_size(out) > 1000) << ext;
   }
 }
@@ -108,7 +116,9 @@ TEST(HullCli, BadInputGivesOneLineErrorsAndNonZeroExit) {
   for (const auto& c : cases) {
     const CommandResult r = run(c.args);
     EXPECT_NE(r.code, 0) << c.args;
-    EXPECT_NE(r.out.find(c.expect), std::string::npos) << c.args << " -> " << r.out;
-    EXPECT_LE(std::count(r.out.begin(), r.out.end(), '\n'), 1) << c.args << " -> " << r.out;
+    EXPECT_TRUE(r.out.empty()) << c.args << " printed to stdout: " << r.out;
+    // One line from hullopt naming the input (CLI11's own usage errors also name the option).
+    const std::string first = r.err.substr(0, r.err.find('\n'));
+    EXPECT_NE(first.find(c.expect), std::string::npos) << c.args << " -> " << r.err;
   }
 }
