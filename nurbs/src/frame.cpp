@@ -109,10 +109,7 @@ void orient_outward(HullSurface& hull) {
     return (b.hi - b.lo).norm();
   }();
   for (size_t i = 0; i < hull.patches.size(); ++i) tessellate(hull.patches[i], 2e-4 * size, mesh, static_cast<int>(i));
-  if (hull.half_body) {
-    // The port half closes the starboard one at the centreplane only in the full body; rays
-    // here never cross y = 0, so the starboard half alone is enough.
-  }
+  // On a half body the rays below never cross y = 0, so the starboard half alone is enough.
   const auto crossings = [&](const Point3& o, const Point3& d) {
     int count = 0;
     for (const auto& t : mesh.triangles) {
@@ -151,9 +148,10 @@ void orient_outward(HullSurface& hull) {
         const Point3 nn = n.normalized();
         // Directions that cross neither the waterplane (z = 0) nor, on a half body, the centreplane.
         std::vector<Point3> dirs{{1, 0, 0}, {-1, 0, 0}, {0, 0, -1}};
-        if (!hull.half_body || d.s.y() > 1e-6 * size) dirs.emplace_back(d.s.y() >= 0 ? 1 : -1, 0, 0);
-        if (dirs.size() == 4) dirs.back() = Point3(0, d.s.y() >= 0 ? 1.0 : -1.0, 0);
-        if (!hull.half_body) dirs.emplace_back(0, d.s.y() >= 0 ? -1.0 : 1.0, 0);
+        // Away from the centreplane is always allowed; towards it only on a full body.
+        const double out = d.s.y() >= 0 ? 1.0 : -1.0;
+        if (!hull.half_body || d.s.y() > 1e-6 * size) dirs.emplace_back(0, out, 0);
+        if (!hull.half_body) dirs.emplace_back(0, -out, 0);
         Point3 best = dirs[0];
         for (const Point3& dir : dirs)
           if (std::abs(dir.dot(nn)) > std::abs(best.dot(nn))) best = dir;
@@ -244,8 +242,6 @@ HullSurface to_ship_frame(std::vector<Patch> patches, const FrameOptions& opt, F
   // Design waterline.
   const double keel = box.lo.z();
   double z_wl = 0.0;
-  const Eigen::Vector3d zrow = r.row(2);  // file vertical axis (z up in ship terms)
-  (void)zrow;
   if (opt.waterline && opt.draft)
     throw FrameError("give either --draft or --waterline, not both");
   if (opt.waterline) {
