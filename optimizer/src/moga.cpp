@@ -125,17 +125,7 @@ PopulationResult moga(const Problem& p, const MogaOptions& opt, const BatchFn& e
   check(opt);
   detail::Rng rng(opt.seed);
   PopulationResult res;
-  auto evaluate = [&](const std::vector<Vec>& xs) {
-    const auto evs = eval(xs);
-    if (evs.size() != xs.size()) throw std::logic_error("moga: batch returned a wrong count");
-    std::vector<Individual> out;
-    for (const auto& e : evs) {
-      out.push_back(make_individual(p, e));
-      update_archive(res.pareto, out.back());
-    }
-    res.evaluations += static_cast<long>(xs.size());
-    return out;
-  };
+  auto evaluate = [&](const std::vector<Vec>& xs) { return detail::evaluate_batch(p, eval, xs, res, "moga"); };
 
   std::vector<Vec> xs(opt.pop);
   for (auto& x : xs) x = detail::random_point(p, rng);

@@ -1,5 +1,8 @@
 #include "operators.hpp"
 
+#include <stdexcept>
+#include <string>
+
 #include <algorithm>
 #include <cmath>
 #include <utility>
@@ -78,6 +81,19 @@ void gaussian_mutation(const Problem& p, Vec& x, double rate, double sigma, Rng&
     const double step = sigma * (p.upper[i] - p.lower[i]) * rng.normal();
     x[i] = std::clamp(x[i] + step, p.lower[i], p.upper[i]);
   }
+}
+
+std::vector<Individual> evaluate_batch(const Problem& p, const BatchFn& eval, const std::vector<Vec>& xs,
+                                       PopulationResult& res, std::string_view who) {
+  const auto evs = eval(xs);
+  if (evs.size() != xs.size()) throw std::logic_error(std::string(who) + ": batch returned a wrong count");
+  std::vector<Individual> out;
+  for (const auto& e : evs) {
+    out.push_back(make_individual(p, e));
+    update_archive(res.pareto, out.back());
+  }
+  res.evaluations += static_cast<long>(xs.size());
+  return out;
 }
 
 }  // namespace hullopt::opt::detail
