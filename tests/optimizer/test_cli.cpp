@@ -8,6 +8,8 @@
 
 #include <gtest/gtest.h>
 
+#include <cstdlib>
+
 #include <chrono>
 #include <filesystem>
 #include <fstream>
@@ -277,6 +279,14 @@ TEST(Cli, MpiMasterWorkerGivesTheThreadPoolResult) {
   // OpenMPI refuses root unless told; the test may run as root in a container.
   setenv("OMPI_ALLOW_RUN_AS_ROOT", "1", 1);
   setenv("OMPI_ALLOW_RUN_AS_ROOT_CONFIRM", "1", 1);
+  // OpenMPI's runtime leaks at exit, from plug-ins unloaded before LeakSanitizer reports (so no
+  // suppression can name them). Under a sanitizer build, leak checking is off for the ranks only;
+  // every other AddressSanitizer check stays on, and our code's leaks are covered by the other tests.
+  if (const char* asan = std::getenv("ASAN_OPTIONS")) {
+    std::string options = asan;
+    options += ":detect_leaks=0";
+    setenv("ASAN_OPTIONS", options.c_str(), 1);
+  }
   const auto mpi = finish(spawn(with({"--db", "mpi.sqlite", "--mpi"}), dir,
                                 {HULLOPT_TEST_MPIEXEC, "-np", "3", "--oversubscribe"}));
   ASSERT_EQ(mpi.code, 0) << mpi.err;
