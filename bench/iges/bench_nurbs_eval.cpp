@@ -2,10 +2,6 @@
 // random rational surfaces, in the same run: points/s (D0) and point + first derivatives/s (D1).
 // Usage: bench_nurbs_eval [evaluations per case, default 2000000]
 #include <Geom_BSplineSurface.hxx>
-#include <TColStd_Array1OfInteger.hxx>
-#include <TColStd_Array1OfReal.hxx>
-#include <TColStd_Array2OfReal.hxx>
-#include <TColgp_Array2OfPnt.hxx>
 
 #include <chrono>
 #include <cstdio>
@@ -14,47 +10,14 @@
 #include <vector>
 
 #include "hullopt/nurbs/evaluate.hpp"
+#include "occt_oracle.hpp"
 #include "random_nurbs.hpp"
 
 namespace {
 
 namespace nurbs = hullopt::nurbs;
 
-Handle(Geom_BSplineSurface) to_occt(const nurbs::Surface& s) {
-  TColgp_Array2OfPnt poles(1, s.count_u, 1, s.count_v);
-  TColStd_Array2OfReal weights(1, s.count_u, 1, s.count_v);
-  for (int i = 0; i < s.count_u; ++i) {
-    for (int j = 0; j < s.count_v; ++j) {
-      poles(i + 1, j + 1) = gp_Pnt(s.pole(i, j).x(), s.pole(i, j).y(), s.pole(i, j).z());
-      weights(i + 1, j + 1) = s.weight(i, j);
-    }
-  }
-  auto compress = [](const std::vector<double>& flat, TColStd_Array1OfReal& k,
-                     TColStd_Array1OfInteger& m) {
-    std::vector<double> v;
-    std::vector<int> c;
-    for (double x : flat) {
-      if (!v.empty() && x == v.back()) {
-        ++c.back();
-      } else {
-        v.push_back(x);
-        c.push_back(1);
-      }
-    }
-    k.Resize(1, static_cast<int>(v.size()), false);
-    m.Resize(1, static_cast<int>(v.size()), false);
-    for (size_t i = 0; i < v.size(); ++i) {
-      k(static_cast<int>(i) + 1) = v[i];
-      m(static_cast<int>(i) + 1) = c[i];
-    }
-  };
-  TColStd_Array1OfReal ku, kv;
-  TColStd_Array1OfInteger mu, mv;
-  compress(s.knots_u, ku, mu);
-  compress(s.knots_v, kv, mv);
-  if (!s.rational()) return new Geom_BSplineSurface(poles, ku, kv, mu, mv, s.degree_u, s.degree_v);
-  return new Geom_BSplineSurface(poles, weights, ku, kv, mu, mv, s.degree_u, s.degree_v);
-}
+using hullopt::testing::occt_surface;
 
 template <class F>
 double rate(long n, F&& f) {
@@ -90,7 +53,7 @@ int main(int argc, char** argv) {
     std::vector<Handle(Geom_BSplineSurface)> occt;
     for (int k = 0; k < 16; ++k) {
       surfaces.push_back(hullopt::testing::random_surface(rng, spec));
-      occt.push_back(to_occt(surfaces.back()));
+      occt.push_back(occt_surface(surfaces.back()));
     }
     // The same parameter stream for both sides.
     std::vector<double> us(static_cast<size_t>(n)), vs(static_cast<size_t>(n));

@@ -203,8 +203,10 @@ bool integrate_waterline_cut(const Domain& dom, double u0, double u1, double v0,
   return true;
 }
 
+// A cell known to lie wholly inside its patch's trim (the caller has checked): only the
+// waterline and the x bins can cut it.
 void accumulate_untrimmed(const Domain& dom, double u0, double u1, double v0, double v1, int depth,
-                const HydrostaticsOptions& opt, HullIntegrals* out) {
+                          const HydrostaticsOptions& opt, HullIntegrals* out) {
   // Classify the cell by a 3 x 3 sample; uniform cells are integrated whole.
   int first = -2, first_dry = -2;
   bool uniform = true, uniform_ignoring_waterline = true;
@@ -220,23 +222,12 @@ void accumulate_untrimmed(const Domain& dom, double u0, double u1, double v0, do
       uniform = uniform && k == first;
       uniform_ignoring_waterline = uniform_ignoring_waterline && k_dry == first_dry;
     }
-  const int in = uniform && first == -1 ? 0 : 1;
-  // Trim polygon vertices inside the cell make it non-uniform whatever the samples say.
-  bool trim_inside = false;
-  for (const TrimPolygon& poly : dom.trims) {
-    for (const Point2& q : poly.points)
-      if (q.x() > u0 && q.x() < u1 && q.y() > v0 && q.y() < v1) {
-        trim_inside = true;
-        break;
-      }
-    if (trim_inside) break;
-  }
-  if (uniform && !trim_inside && in == 0 && depth > 0) return;
-  // Cut only by the waterline (inside the trim, one x bin): exact cut, no bisection.
-  if (!uniform && !trim_inside && uniform_ignoring_waterline && first_dry >= 0 && depth >= 1 &&
+  if (uniform && first == -1 && depth > 0) return;
+  // Cut only by the waterline (one x bin): exact cut, no bisection.
+  if (!uniform && uniform_ignoring_waterline && first_dry >= 0 && depth >= 1 &&
       integrate_waterline_cut(dom, u0, u1, v0, v1, opt, first_dry, out))
     return;
-  if ((!uniform || trim_inside) && depth < opt.max_depth) {
+  if (!uniform && depth < opt.max_depth) {
     const double um = 0.5 * (u0 + u1), vm = 0.5 * (v0 + v1);
     accumulate_untrimmed(dom, u0, um, v0, vm, depth + 1, opt, out);
     accumulate_untrimmed(dom, um, u1, v0, vm, depth + 1, opt, out);
@@ -246,7 +237,7 @@ void accumulate_untrimmed(const Domain& dom, double u0, double u1, double v0, do
   }
   const GaussRule& g = gauss_legendre(opt.gauss_points);
   const double hu = 0.5 * (u1 - u0), hv = 0.5 * (v1 - v0);
-  const bool check_each = !uniform || trim_inside || depth == 0;
+  const bool check_each = !uniform || depth == 0;
   for (size_t a = 0; a < g.nodes.size(); ++a)
     for (size_t b = 0; b < g.nodes.size(); ++b) {
       const double u = u0 + hu * (1.0 + g.nodes[a]), v = v0 + hv * (1.0 + g.nodes[b]);
