@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "hullopt/nurbs/evaluate.hpp"
+#include "hullopt/nurbs/fairness.hpp"
 #include "hullopt/nurbs/generate.hpp"
 #include "hullopt/nurbs/hull.hpp"
 #include "hullopt/nurbs/intersect.hpp"
@@ -17,58 +18,6 @@ HullSurface parent(double stern) {
   TankerParameters p;
   p.stern = stern;
   return generate_tanker(p);
-}
-
-// Fairness measure: inflections of a plane curve (in the plane normal to `axis`) that bend it by
-// at least `min_turn` radians each way. A spurious wiggle turns the curve one way and back; a
-// hysteresis on the accumulated turning ignores ripples far below drawing accuracy (round-off,
-// straight runs) but counts any bump a fairing batten would show.
-// The curve is first resampled at a fixed arc-length spacing (drawing resolution) so that the
-// uneven spacing of section points does not turn round-off into angles.
-std::vector<Point3> resample(const std::vector<Point3>& pts, double spacing) {
-  std::vector<Point3> out;
-  if (pts.empty()) return out;
-  out.push_back(pts.front());
-  double carry = 0.0;
-  for (size_t i = 1; i < pts.size(); ++i) {
-    const Point3 d = pts[i] - pts[i - 1];
-    const double len = d.norm();
-    double t = spacing - carry;
-    while (t <= len) {
-      out.push_back(pts[i - 1] + d * (t / len));
-      t += spacing;
-    }
-    carry = len - (t - spacing);
-  }
-  return out;
-}
-
-int curvature_sign_changes(const std::vector<Point3>& raw, int axis, double min_turn, double spacing) {
-  const std::vector<Point3> pts = resample(raw, spacing);
-  const int a = (axis + 1) % 3, b = (axis + 2) % 3;
-  int changes = 0, sign = 0;
-  double turn = 0.0;  // accumulated turning against the current sign
-  for (size_t i = 1; i + 1 < pts.size(); ++i) {
-    const Point2 d1(pts[i][a] - pts[i - 1][a], pts[i][b] - pts[i - 1][b]);
-    const Point2 d2(pts[i + 1][a] - pts[i][a], pts[i + 1][b] - pts[i][b]);
-    if (d1.norm() == 0 || d2.norm() == 0) continue;
-    const double angle = std::atan2(d1.x() * d2.y() - d1.y() * d2.x(), d1.dot(d2));
-    if (sign == 0) {
-      turn += angle;
-      if (std::abs(turn) >= min_turn) {
-        sign = turn > 0 ? 1 : -1;
-        turn = 0.0;
-      }
-      continue;
-    }
-    turn = (angle * sign < 0) ? turn + std::abs(angle) : std::max(0.0, turn - std::abs(angle));
-    if (turn >= min_turn) {
-      ++changes;
-      sign = -sign;
-      turn = 0.0;
-    }
-  }
-  return changes;
 }
 
 }  // namespace
@@ -97,8 +46,10 @@ TEST(Generate, WatertightEdges) {
     for (int k = 0; k <= 200; ++k) {
       const double v = k / 200.0;
       gap = std::max(gap, (point(f, 1.0, v) - point(a, 0.0, v)).norm());
-      off_centre = std::max({off_centre, std::abs(point(f, 0.0, v).y()), std::abs(point(a, 1.0, v).y())});
-      for (const Surface* s : {&f, &a}) off_centre = std::max(off_centre, std::abs(point(*s, v, 1.0).y()));
+      off_centre =
+          std::max({off_centre, std::abs(point(f, 0.0, v).y()), std::abs(point(a, 1.0, v).y())});
+      for (const Surface* s : {&f, &a})
+        off_centre = std::max(off_centre, std::abs(point(*s, v, 1.0).y()));
     }
     EXPECT_LT(gap, 1e-7 * h.lpp);
     EXPECT_LT(off_centre, 1e-7 * h.lpp);
@@ -111,13 +62,15 @@ TEST(Generate, VAndUDifferOnlyAftWithNearlyEqualDisplacement) {
   const Surface& fv = v.patches[0].surface;
   const Surface& fu = u.patches[0].surface;
   ASSERT_EQ(fv.poles.size(), fu.poles.size());
-  for (size_t i = 0; i < fv.poles.size(); ++i) EXPECT_EQ(fv.poles[i], fu.poles[i]);  // fore body bit-identical
+  for (size_t i = 0; i < fv.poles.size(); ++i)
+    EXPECT_EQ(fv.poles[i], fu.poles[i]);  // fore body bit-identical
   const Surface& av = v.patches[1].surface;
   const Surface& au = u.patches[1].surface;
   EXPECT_EQ(av.knots_u, au.knots_u);
   EXPECT_EQ(av.knots_v, au.knots_v);
   double diff = 0.0;
-  for (size_t i = 0; i < av.poles.size(); ++i) diff = std::max(diff, (av.poles[i] - au.poles[i]).norm());
+  for (size_t i = 0; i < av.poles.size(); ++i)
+    diff = std::max(diff, (av.poles[i] - au.poles[i]).norm());
   EXPECT_GT(diff, 1e-3 * v.lpp);  // the sterns really differ
   const Hydrostatics hv = hydrostatics(v), hu = hydrostatics(u);
   EXPECT_LT(std::abs(hv.volume / hu.volume - 1.0), 0.01);
@@ -132,7 +85,8 @@ TEST(Generate, FairWaterlinesAndSections) {
     for (double zf : {-0.9, -0.7, -0.5, -0.3, -0.1}) {
       for (const Patch& p : h.patches)
         for (const auto& pl : plane_section(p, {{0, 0, zf * T}, {0, 0, 1}}, 16))
-          EXPECT_LE(curvature_sign_changes(pl.points, 2, 0.01, 0.005 * L), 2) << "waterline z/T " << zf << " stern " << stern;
+          EXPECT_LE(curvature_sign_changes(pl.points, 2, 0.01, 0.005 * L), 2)
+              << "waterline z/T " << zf << " stern " << stern;
     }
     // Stations up to x/Lpp 0.85: aft of it (heel, boss, counter) the stepped stern profile makes
     // the sections wavy (8 inflections at 0.92); that region is a known open defect (issue 2 note).
@@ -142,7 +96,8 @@ TEST(Generate, FairWaterlinesAndSections) {
           std::vector<Point3> under;
           for (const Point3& q : pl.points)
             if (q.z() < 0) under.push_back(q);
-          EXPECT_LE(curvature_sign_changes(under, 0, 0.01, 0.01 * T), 4) << "station x/L " << xf << " stern " << stern;
+          EXPECT_LE(curvature_sign_changes(under, 0, 0.01, 0.01 * T), 4)
+              << "station x/L " << xf << " stern " << stern;
         }
     }
   }

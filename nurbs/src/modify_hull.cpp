@@ -1,0 +1,311 @@
+#include "hullopt/nurbs/modify_hull.hpp"
+
+#include <fmt/format.h>
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "hullopt/nurbs/blend.hpp"
+#include "hullopt/nurbs/evaluate.hpp"
+#include "hullopt/nurbs/measure.hpp"
+
+namespace hullopt::nurbs {
+namespace {
+
+// ξ of a ship-frame x for a half body, and back.
+double xi_of(HalfBody half, double mid, double x) {
+  return half == HalfBody::aft ? (x - mid) / mid : (mid - x) / mid;
+}
+double x_of(HalfBody half, double mid, double xi) {
+  return half == HalfBody::aft ? mid + xi * mid : mid - xi * mid;
+}
+
+const char* half_name(HalfBody half) {
+  return half == HalfBody::aft ? "after body" : "fore body";
+}
+
+// Lowest z of the wetted hull (inside the trims) in x bins over one half body: the keel line.
+// The end profile begins where the keel rises from the baseline.
+double profile_start(const HullSurface& hull, HalfBody half, double lp) {
+  constexpr int bins = 240;
+  const double mid = 0.5 * hull.lpp;
+  std::vector<double> low(bins + 1, std::numeric_limits<double>::infinity());
+  for (const Patch& patch : hull.patches) {
+    const Surface& s = patch.surface;
+    const auto trims = trim_polygons(patch, 1e-4);
+    constexpr int nu = 720, nv = 48;  // dense along the length: every bin sees the keel
+    for (int a = 0; a <= nu; ++a)
+      for (int b = 0; b <= nv; ++b) {
+        const double u = s.u_min() + (s.u_max() - s.u_min()) * a / nu,
+                     v = s.v_min() + (s.v_max() - s.v_min()) * b / nv;
+        if (!inside_trim(trims, {u, v})) continue;
+        const Point3 p = point(s, u, v);
+        const double xi = xi_of(half, mid, p.x());
+        if (xi < 0.0 || xi > 1.2) continue;
+        const int k = std::clamp(static_cast<int>(std::lround(xi / 1.2 * bins)), 0, bins);
+        low[static_cast<size_t>(k)] = std::min(low[static_cast<size_t>(k)], p.z());
+      }
+  }
+  const double keel = -hull.draft;
+  const double tol = 2e-3 * hull.draft;
+  for (int k = 0; k <= bins; ++k) {
+    const double xi = 1.2 * k / bins;
+    if (xi <= lp || std::isinf(low[static_cast<size_t>(k)])) continue;
+    if (low[static_cast<size_t>(k)] > keel + tol) return std::min(1.0, 1.2 * (k - 1) / bins);
+  }
+  return 1.0;
+}
+
+// Largest ξ_e that leaves every control point of the perpendicular's section unmoved: a knot-span
+// cell can meet the plane x = x_pp only if its poles straddle it (convex hull), and poles at
+// ξ >= ξ_e do not move.
+double perpendicular_limit(const HullSurface& hull, HalfBody half) {
+  const double mid = 0.5 * hull.lpp, x_pp = half == HalfBody::aft ? hull.lpp : 0.0;
+  double limit = 1.2;
+  for (const Patch& patch : hull.patches) {
+    const Surface& s = patch.surface;
+    for (int i = 0; i + s.degree_u < s.count_u; ++i)
+      for (int j = 0; j + s.degree_v < s.count_v; ++j) {
+        double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+        for (int a = 0; a <= s.degree_u; ++a)
+          for (int b = 0; b <= s.degree_v; ++b) {
+            const double x = s.pole(i + a, j + b).x();
+            lo = std::min(lo, x);
+            hi = std::max(hi, x);
+          }
+        if (lo <= x_pp && hi >= x_pp)
+          limit = std::min(limit, std::min(xi_of(half, mid, lo), xi_of(half, mid, hi)));
+      }
+  }
+  return limit;
+}
+
+std::string design_text(double dcp, double dlp) {
+  return fmt::format("ΔCp = {:.6g}, ΔLp = {:.6g}", dcp, dlp);
+}
+
+}  // namespace
+
+double ShiftPlan::delta(double xi) const {
+  const double lp = curve.lp, e = curve.end;
+  if (xi <= 0.0 || xi >= e) return 0.0;
+  if (xi < lp) {
+    // The parallel middle body is a cylinder: any monotone map of its sections gives the same
+    // shape, so a cubic that leaves midship with zero slope and meets Eq. 12 at Lp with its slope
+    // keeps the map C1 (no kink for the control net to smear).
+    const double t = xi / lp;
+    return dlp * t * t * (3.0 - 2.0 * t) + slope_lp * lp * t * t * (t - 1.0);
+  }
+  const double w = (e - xi) / (e - lp);
+  return w * (dlp + beta * (xi - lp));
+}
+
+ShiftPlan plan_shift(const HullSurface& hull, HalfBody half, double dcp, double dlp,
+                     const ShiftOptions& options) {
+  return plan_shift(hull, hydrostatics(hull), half, dcp, dlp, options);
+}
+
+ShiftPlan plan_shift(const HullSurface& hull, const Hydrostatics& h, HalfBody half, double dcp,
+                     double dlp, const ShiftOptions& options) {
+  if (!std::isfinite(dcp) || !std::isfinite(dlp))
+    throw ModifyError("section shift: " + design_text(dcp, dlp) + " is not a number");
+  ShiftPlan plan;
+  plan.dcp = dcp;
+  plan.dlp = dlp;
+  AreaCurve& c = plan.curve;
+  c.half = half;
+  c.cp = half == HalfBody::aft ? h.cp_aft : h.cp_fwd;
+  c.lp = half == HalfBody::aft ? h.pmb_fraction_aft : h.pmb_fraction_fwd;
+  c.midship_area = h.midship_area;
+  if (dcp == 0.0 && dlp == 0.0) return plan;  // nothing moves; no area curve needed
+  if (dlp != 0.0 && c.lp <= 1e-6)
+    throw ModifyError(fmt::format(
+        "section shift of the {}: {} moves the end of the parallel middle body, but the hull "
+        "has none (Lp = 0); use ΔLp = 0",
+        half_name(half), design_text(dcp, dlp)));
+  c.end = std::isnan(options.end)
+              ? std::min(profile_start(hull, half, c.lp), perpendicular_limit(hull, half))
+              : options.end;
+  if (!(c.end > c.lp + 1e-3 && c.end <= 1.2))
+    throw ModifyError(fmt::format(
+        "section shift of the {}: the shifted range [Lp, ξ_e] = [{:.4f}, {:.4f}] is empty; "
+        "give an end ξ_e above Lp",
+        half_name(half), c.lp, c.end));
+  const double mid = 0.5 * hull.lpp, lp = c.lp, e = c.end;
+  const auto y = [&](double xi) {
+    return sectional_area(hull, x_of(half, mid, xi), 12, 1e-7) / h.midship_area;
+  };
+  c.y_lp = lp > 0.0 ? y(lp) : 1.0;
+  // ΔCp = ∫ δ (−y') dξ = δ(Lp) y(Lp) + ∫ δ' y dξ over [Lp, ξ_e] (δ(ξ_e) = 0); δ is linear in β.
+  const GaussRule& g = gauss_legendre(std::max(4, options.stations));
+  double i_w = 0.0, i_beta = 0.0;
+  const double half_width = 0.5 * (e - lp);
+  for (size_t k = 0; k < g.nodes.size(); ++k) {
+    const double xi = lp + half_width * (1.0 + g.nodes[k]);
+    const double yy = y(xi) * g.weights[k] * half_width;
+    i_w += -1.0 / (e - lp) * yy;                    // w' y
+    i_beta += (e + lp - 2.0 * xi) / (e - lp) * yy;  // (w (ξ − Lp))' y
+  }
+  plan.beta = (dcp - dlp * (c.y_lp + i_w)) / i_beta;
+  // Slope of ξ + δ: δ' is linear on [Lp, ξ_e], quadratic (the cubic) on the parallel middle body.
+  const auto slope = [&](double xi) {
+    return 1.0 + (-(dlp + plan.beta * (xi - lp)) + (e - xi) * plan.beta) / (e - lp);
+  };
+  plan.slope_lp = slope(lp) - 1.0;
+  plan.min_slope = std::min(slope(lp), slope(e));
+  for (int k = 0; k <= 64 && lp > 0.0; ++k) {
+    const double a = lp * k / 64.0, b = lp * (k + 1) / 64.0;
+    plan.min_slope =
+        std::min(plan.min_slope,
+                 1.0 + (plan.delta(std::min(b, lp * (1 - 1e-12))) - plan.delta(a)) / (b - a));
+  }
+  return plan;
+}
+
+HullSurface apply_shift(const HullSurface& hull, const ShiftPlan& plan) {
+  if (plan.dcp == 0.0 && plan.dlp == 0.0) return hull;
+  if (!(plan.min_slope > 0.0))
+    throw ModifyError(
+        fmt::format("section shift of the {}: {} would make sections cross (the map ξ → ξ + δξ has "
+                    "slope {:.4g} <= 0); reduce |ΔCp| or |ΔLp|",
+                    half_name(plan.curve.half), design_text(plan.dcp, plan.dlp), plan.min_slope));
+  HullSurface out = hull;
+  const double mid = 0.5 * hull.lpp;
+  const double sign = plan.curve.half == HalfBody::aft ? 1.0 : -1.0;
+  // Each pole moves with the section its x belongs to; equal poles stay equal, so shared patch
+  // edges stay shared, and the spline space (smoothness, trims in (u, v)) is untouched.
+  for (Patch& p : out.patches)
+    for (Point3& q : p.surface.poles)
+      q.x() += sign * mid * plan.delta(xi_of(plan.curve.half, mid, q.x()));
+  return out;
+}
+
+HullSurface shift_sections(const HullSurface& hull, HalfBody half, double dcp, double dlp,
+                           const ShiftOptions& options) {
+  if (dcp == 0.0 && dlp == 0.0) return hull;
+  return apply_shift(hull, plan_shift(hull, half, dcp, dlp, options));
+}
+
+namespace {
+
+void check_design(const Parents& parents, const Design& d, const DesignLimits& limits) {
+  if (parents.a == nullptr) throw ModifyError("modify: parent A is missing");
+  const auto bad = [&](const std::string& what) {
+    throw ModifyError(
+        fmt::format("design T = {:.6g}, dCp = {:.6g}, dLp = {:.6g}: {}", d.t, d.dcp, d.dlp, what));
+  };
+  if (!std::isfinite(d.t) || !std::isfinite(d.dcp) || !std::isfinite(d.dlp))
+    bad("a variable is not a number");
+  if (parents.b == nullptr && d.t != 0.0) bad("T needs a second parent (parent B)");
+  if (!limits.allow_extrapolation) {
+    if (d.t < 0.0 || d.t > 1.0) bad("T must lie in [0, 1]");
+    if (std::abs(d.dcp) > 1.0 || std::abs(d.dlp) > 1.0) bad("dCp and dLp must lie in [-1, 1]");
+  }
+  if (!(limits.dcp_max >= 0.0) || !(limits.dlp_max >= 0.0))
+    bad("the maxima ΔCp_max and ΔLp_max must be >= 0");
+}
+
+HullSurface blended(const Parents& parents, const Design& d, const DesignLimits& limits) {
+  if (parents.b == nullptr) return *parents.a;
+  return blend(*parents.a, *parents.b, d.t, limits.allow_extrapolation);
+}
+
+ShiftPlan plan_for(const HullSurface& hull, const Design& d, const DesignLimits& limits) {
+  return plan_shift(hull, limits.half, d.dcp * limits.dcp_max, d.dlp * limits.dlp_max,
+                    limits.shift);
+}
+
+std::string rejection(const Design& d, const DesignLimits& limits, const std::string& why) {
+  return fmt::format(
+      "design T = {:.6g}, dCp = {:.6g}, dLp = {:.6g} (ΔCp = {:.6g}, ΔLp = {:.6g}): {}", d.t, d.dcp,
+      d.dlp, d.dcp * limits.dcp_max, d.dlp * limits.dlp_max, why);
+}
+
+}  // namespace
+
+HullSurface modify(const Parents& parents, const Design& design, const DesignLimits& limits) {
+  check_design(parents, design, limits);
+  HullSurface hull = blended(parents, design, limits);
+  if (design.dcp == 0.0 && design.dlp == 0.0) return hull;
+  try {
+    return apply_shift(hull, plan_for(hull, design, limits));
+  } catch (const ModifyError& e) {
+    throw ModifyError(rejection(design, limits, e.what()));
+  }
+}
+
+MainDimensions main_dimensions(const HullSurface& hull, const Hydrostatics& h) {
+  MainDimensions m;
+  m.lpp = hull.lpp;
+  m.beam = h.beam;
+  m.draft = hull.draft;
+  double top = -std::numeric_limits<double>::infinity();
+  for (const Patch& patch : hull.patches) {
+    const Surface& s = patch.surface;
+    const auto trims = trim_polygons(patch, 1e-4);
+    constexpr int n = 40;
+    for (int a = 0; a <= n; ++a)
+      for (int b = 0; b <= n; ++b) {
+        const double u = s.u_min() + (s.u_max() - s.u_min()) * a / n,
+                     v = s.v_min() + (s.v_max() - s.v_min()) * b / n;
+        if (inside_trim(trims, {u, v})) top = std::max(top, point(s, u, v).z());
+      }
+  }
+  m.depth = top + hull.draft;
+  return m;
+}
+
+GeometricConstraints geometric_constraints(const MainDimensions& ref, double reference_volume,
+                                           const MainDimensions& dims, double volume,
+                                           double section_order,
+                                           const ConstraintSettings& settings) {
+  GeometricConstraints c;
+  c.displacement = volume / reference_volume - settings.min_volume_ratio;
+  const auto rel = [](double a, double b) {
+    return b != 0.0 ? std::abs(a / b - 1.0) : std::abs(a);
+  };
+  const double change = std::max({rel(dims.lpp, ref.lpp), rel(dims.beam, ref.beam),
+                                  rel(dims.draft, ref.draft), rel(dims.depth, ref.depth)});
+  c.main_dimensions = settings.dimension_tolerance - change;
+  c.section_order = section_order;
+  return c;
+}
+
+Reference make_reference(const HullSurface& hull) {
+  const Hydrostatics h = hydrostatics(hull);
+  return {main_dimensions(hull, h), h.volume};
+}
+
+DesignEvaluation evaluate_design(const Parents& parents, const Design& design,
+                                 const Reference& reference, const DesignLimits& limits,
+                                 const ConstraintSettings& settings) {
+  DesignEvaluation out;
+  check_design(parents, design, limits);
+  HullSurface hull = blended(parents, design, limits);
+  double order = 1.0;
+  if (design.dcp != 0.0 || design.dlp != 0.0) {
+    ShiftPlan plan;
+    try {
+      plan = plan_for(hull, design, limits);
+    } catch (const ModifyError& e) {
+      out.rejected = rejection(design, limits, e.what());
+      out.constraints.section_order = 0.0;
+      return out;
+    }
+    order = plan.min_slope;
+    if (!(order > 0.0)) {
+      out.rejected = rejection(design, limits, "sections would cross");
+      out.constraints.section_order = order;
+      return out;
+    }
+    hull = apply_shift(hull, plan);
+  }
+  out.hydrostatics = hydrostatics(hull);
+  out.constraints = geometric_constraints(reference.dims, reference.volume,
+                                          main_dimensions(hull, out.hydrostatics),
+                                          out.hydrostatics.volume, order, settings);
+  out.hull = std::move(hull);
+  return out;
+}
+
+}  // namespace hullopt::nurbs
