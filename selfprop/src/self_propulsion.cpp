@@ -1,0 +1,241 @@
+#include "hullopt/selfprop/self_propulsion.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+#include "hullopt/selfprop/roots.hpp"
+
+namespace hullopt::selfprop {
+
+namespace {
+
+Eigen::Vector3d axis_of(const PropellerGeometry& g) {
+  return g.shaft_direction.normalized();
+}
+
+double weighted_mean(const DiskCells& disk, const std::vector<double>& v) {
+  double s = 0.0;
+  for (std::size_t m = 0; m < v.size(); ++m) s += disk.disk_volume[m] * v[m];
+  return s / disk.total_volume;
+}
+
+}  // namespace
+
+double disk_mean_axial_velocity(const PropellerGeometry& g, const DiskCells& disk,
+                                std::span<const Eigen::Vector3d> velocities) {
+  const Eigen::Vector3d e = axis_of(g);
+  std::vector<double> u(disk.cell.size());
+  for (std::size_t m = 0; m < disk.cell.size(); ++m) u[m] = velocities[disk.cell[m]].dot(e);
+  return weighted_mean(disk, u);
+}
+
+EffectiveInflow effective_inflow(const PropellerGeometry& g, const DiskCells& disk,
+                                 std::span<const Eigen::Vector3d> velocities, double thrust,
+                                 double rho, double speed) {
+  const Eigen::Vector3d e = axis_of(g);
+  const HoughOrdway load(g, disk.thickness, thrust, 0.0);
+  EffectiveInflow out;
+  const std::size_t nd = disk.cell.size();
+  out.u_total.resize(nd);
+  out.u_induced.resize(nd);
+  out.u_effective.resize(nd);
+  const double q = rho * speed * speed;
+  for (std::size_t m = 0; m < nd; ++m) {
+    const double ut = velocities[disk.cell[m]].dot(e);
+    const double tau = load.axial(disk.radius[m]) * disk.thickness / q;  // τ/(ρU²)
+    // A reversed or stalled cell (ut ≤ 0) gets no induced part rather than a singular one.
+    const double up = ut > 1e-6 ? tau / (2.0 * ut) : 0.0;
+    out.u_total[m] = ut;
+    out.u_induced[m] = up;
+    out.u_effective[m] = ut - up;
+  }
+  out.mean_total = weighted_mean(disk, out.u_total);
+  out.mean_effective = weighted_mean(disk, out.u_effective);
+  return out;
+}
+
+double rate_for_thrust(const OpenWaterModel& ow, double thrust, double va, double rho,
+                       double diameter) {
+  if (!(va > 0.0)) {
+    throw PropellerError(fmt::format("advance speed {:.4g} m/s at the disk is not positive", va));
+  }
+  const double j = j_from_kt_over_j2(ow, thrust / (rho * va * va * diameter * diameter));
+  return va / (j * diameter);
+}
+
+SelfPropulsionResult run_self_propulsion(FlowModel& flow, const Propeller& prop,
+                                         const Conditions& c, const Settings& s,
+                                         const Progress& progress) {
+  auto say = [&](const std::string& m) {
+    if (progress) progress(m);
+  };
+  if (!prop.open_water)
+    throw PropellerError("propeller '" + prop.name + "' has no open-water model");
+  if (!(c.reynolds > 0.0) || !(c.rho > 0.0) || !(c.nu > 0.0) || !(c.nu_ship > 0.0) ||
+      !(c.scale_ratio > 0.0)) {
+    throw PropellerError(
+        "self-propulsion: Rn, rho, nu, nu_ship and the scale ratio must be positive");
+  }
+  if (s.iterations_per_update < 1 || s.max_updates < 1 || !(s.disk_thickness_ratio > 0.0)) {
+    throw PropellerError(
+        "self-propulsion: iterations per update, updates and the disk thickness must be positive");
+  }
+  const PropellerGeometry& g = prop.geometry;
+  validate(g);
+  const OpenWaterModel& ow = *prop.open_water;
+  SelfPropulsionResult r;
+  r.propeller = prop.name + ": " + ow.describe();
+  r.lpp = flow.reference_length();
+  r.speed = c.reynolds * c.nu / r.lpp;
+  r.rho = c.rho;
+  r.s0 = flow.wetted_surface();
+  r.diameter = g.diameter;
+  const double d = g.diameter, rho = c.rho, u0 = r.speed;
+  const double qs = 0.5 * rho * u0 * u0 * r.s0;
+  const double to_nd = r.lpp / (rho * u0 * u0);
+
+  const DiskCells disk = find_disk_cells(
+      g, s.disk_thickness_ratio * d,
+      CellSet{flow.cell_centres(), flow.cell_volumes(), flow.cell_half_extents()}, s.disk_samples);
+  if (disk.cell.empty()) {
+    throw PropellerError(fmt::format(
+        "propeller disk (centre {:.4g}, {:.4g}, {:.4g} m, D {:.4g} m) covers no grid cell: check "
+        "the propeller position against the grid",
+        g.centre.x(), g.centre.y(), g.centre.z(), d));
+  }
+
+  // Towed state.
+  say("towed flow");
+  flow.set_body_force({});
+  const FlowStep tow = flow.iterate(s.towed_iterations);
+  r.towed_iterations = tow.iterations;
+  r.towed_converged = tow.converged;
+  r.ct_tow = flow.resistance_coefficient();
+  r.rt_tow = r.ct_tow * qs;
+  const Eigen::Vector3d e = axis_of(g);
+  std::vector<double> u_nominal(disk.cell.size());
+  {
+    const auto vel = flow.cell_velocities();
+    for (std::size_t m = 0; m < disk.cell.size(); ++m) u_nominal[m] = vel[disk.cell[m]].dot(e);
+  }
+  r.one_minus_wn = weighted_mean(disk, u_nominal);
+
+  // Skin-friction correction (Eq. 17); ship Rn from Froude scaling.
+  r.cf0_model = ittc57(c.reynolds);
+  // λ = 1: no extrapolation, the ship is the model (SFC = −½ρU²S0 ΔC_F).
+  const double rn_ship = c.scale_ratio == 1.0
+                             ? c.reynolds
+                             : c.reynolds * std::pow(c.scale_ratio, 1.5) * c.nu / c.nu_ship;
+  r.cf0_ship = ittc57(rn_ship);
+  r.form_factor = c.form_factor.value_or(r.ct_tow / r.cf0_model);
+  r.delta_cf = c.delta_cf;
+  r.sfc =
+      skin_friction_correction(rho, u0, r.s0, r.form_factor, r.cf0_model, r.cf0_ship, c.delta_cf);
+  const double t0 = r.rt_tow - r.sfc;
+  say(fmt::format("towed: C_T {:.5g} (R_T {:.5g} N), 1 - w_n {:.4f}, SFC {:.5g} N", r.ct_tow,
+                  r.rt_tow, r.one_minus_wn, r.sfc));
+  if (!(t0 > 0.0)) {
+    throw PropellerError(fmt::format(
+        "the towed resistance {:.5g} N less the skin-friction correction {:.5g} N leaves no thrust "
+        "to find: check the scale ratio, the form factor and delta C_F",
+        r.rt_tow, r.sfc));
+  }
+
+  // Start: thrust = towed resistance less SFC (t = 0) at the nominal advance speed.
+  double n = rate_for_thrust(ow, t0, u0 * r.one_minus_wn, rho, d);
+  const double j_end = ow.j_zero_thrust();
+  auto thrust_at = [&](double rate, double va) {
+    const double j = std::clamp(va / (rate * d), 0.0, j_end);
+    return std::array<double, 3>{j, rho * rate * rate * std::pow(d, 4) * ow.kt(j),
+                                 rho * rate * rate * std::pow(d, 5) * ow.kq(j)};
+  };
+  const double va0 = u0 * r.one_minus_wn;
+  const double slope0 = (thrust_at(1.001 * n, va0)[1] - thrust_at(0.999 * n, va0)[1]) / (0.002 * n);
+  SafeguardedSecant root(slope0, s.max_rate_step);
+
+  double thrust_on_disk = 0.0;  // the thrust of the body force now in the flow
+  BodyForce applied;
+  double n_prev = n, rt_prev = r.rt_tow;
+  EffectiveInflow inflow;
+  std::array<double, 3> op{};
+  for (int update = 1; update <= s.max_updates; ++update) {
+    // Propeller performance at the current effective inflow, then the body force.
+    inflow = effective_inflow(g, disk, flow.cell_velocities(), thrust_on_disk, rho, u0);
+    op = thrust_at(n, u0 * inflow.mean_effective);
+    applied = hough_ordway_body_force(g, disk, flow.cell_centres().size(), flow.cell_centres(),
+                                      flow.cell_volumes(), op[1], op[2]);
+    std::vector<Eigen::Vector3d> f_nd(applied.density.size());
+    for (std::size_t i = 0; i < f_nd.size(); ++i) f_nd[i] = applied.density[i] * to_nd;
+    flow.set_body_force(std::move(f_nd));
+    thrust_on_disk = op[1];
+    const FlowStep step = flow.iterate(s.iterations_per_update);
+    r.sp_iterations += step.iterations;
+
+    inflow = effective_inflow(g, disk, flow.cell_velocities(), thrust_on_disk, rho, u0);
+    op = thrust_at(n, u0 * inflow.mean_effective);
+    r.rt_sp = flow.resistance_coefficient() * qs;
+    const double residual = op[1] - (r.rt_sp - r.sfc);
+    r.history.push_back(
+        {r.sp_iterations, n, op[0], op[1], op[2], r.rt_sp, residual, u0 * inflow.mean_effective});
+    r.updates = update;
+    say(
+        fmt::format("update {:3d}: n {:.5g} 1/s, J {:.4f}, T {:.5g} N, R_T(SP) {:.5g} N, "
+                    "T - (R - SFC) {:+.3e} N",
+                    update, n, op[0], op[1], r.rt_sp, residual));
+    const bool force_ok = std::abs(residual) <= s.force_tolerance * op[1];
+    const bool rate_ok = std::abs(n - n_prev) <= s.rate_tolerance * n;
+    const bool flow_ok = std::abs(r.rt_sp - rt_prev) <= s.force_tolerance * op[1];
+    rt_prev = r.rt_sp;
+    if (update >= s.min_updates && force_ok && rate_ok && flow_ok) {
+      r.converged = true;
+      break;
+    }
+    n_prev = n;
+    const double next = root.next(n, residual);
+    n = next > 0.0 ? next : 0.5 * n;
+  }
+
+  r.n = n;
+  r.j = op[0];
+  r.thrust = op[1];
+  r.torque = op[2];
+  r.kt = r.thrust / (rho * n * n * std::pow(d, 4));
+  r.kq = r.torque / (rho * n * n * std::pow(d, 5));
+  r.ct_sp = r.rt_sp / qs;
+  r.one_minus_we = inflow.mean_effective;
+  r.axial_scale = applied.axial_scale;
+  r.tangential_scale = applied.tangential_scale;
+  r.factors = propulsive_factors(ow, r.kt, r.kq, n, d, u0, r.rt_tow, r.sfc, r.thrust, r.torque);
+
+  const auto vel = flow.cell_velocities();
+  const auto centres = flow.cell_centres();
+  const Eigen::Vector3d spin = g.spin_axis();
+  r.disk.resize(disk.cell.size());
+  for (std::size_t m = 0; m < disk.cell.size(); ++m) {
+    const std::size_t cell = disk.cell[m];
+    DiskSample& ds = r.disk[m];
+    ds.position = centres[cell];
+    ds.radius = disk.radius[m];
+    ds.theta = disk.theta[m];
+    ds.volume = disk.disk_volume[m];
+    ds.u_nominal = u_nominal[m];
+    ds.u_total = inflow.u_total[m];
+    ds.u_induced = inflow.u_induced[m];
+    ds.u_effective = inflow.u_effective[m];
+    ds.f_axial = applied.density[cell].dot(e);
+    Eigen::Vector3d rad = centres[cell] - g.centre;
+    rad -= rad.dot(e) * e;
+    ds.tangential_velocity = rad.norm() > 0.0 ? vel[cell].dot(spin.cross(rad.normalized())) : 0.0;
+  }
+  say(fmt::format(
+      "self-propelled{}: n {:.5g} 1/s, J {:.4f}, K_T {:.4f}, 10K_Q {:.4f}, 1 - t {:.4f}, "
+      "1 - w_T {:.4f}, DHP {:.5g} W",
+      r.converged ? "" : " (NOT converged)", r.n, r.j, r.kt, 10 * r.kq, r.factors.one_minus_t,
+      r.factors.one_minus_wt, r.factors.dhp_w));
+  return r;
+}
+
+}  // namespace hullopt::selfprop

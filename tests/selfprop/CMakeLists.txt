@@ -1,0 +1,8 @@
+hullopt_test(test_selfprop_open_water SOURCES test_open_water.cpp LIBS hullopt::selfprop LABELS selfprop)
+hullopt_test(test_selfprop_propeller SOURCES test_propeller.cpp LIBS hullopt::selfprop LABELS selfprop)
+hullopt_test(test_selfprop_body_force SOURCES test_body_force.cpp LIBS hullopt::selfprop LABELS selfprop)
+hullopt_test(test_selfprop_powering SOURCES test_powering.cpp LIBS hullopt::selfprop LABELS selfprop)
+hullopt_test(test_selfprop_loop SOURCES test_loop.cpp LIBS hullopt::selfprop LABELS selfprop)
+if(TARGET hullopt_rans AND EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/test_rans.cpp")
+  hullopt_test(test_selfprop_rans SOURCES test_rans.cpp LIBS hullopt::selfprop hullopt::rans LABELS selfprop slow)
+endif()

@@ -1,0 +1,214 @@
+// The self-propulsion loop on cheap analytic flows whose ship point is known in closed form, and
+// the root finders it uses.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <fstream>
+#include <numbers>
+#include <vector>
+
+#include "hullopt/selfprop/result_io.hpp"
+#include "hullopt/selfprop/roots.hpp"
+#include "hullopt/selfprop/self_propulsion.hpp"
+
+namespace fs = std::filesystem;
+using namespace hullopt::selfprop;
+
+TEST(Roots, BrentFindsBracketedRoots) {
+  EXPECT_NEAR(brent_root([](double x) { return x * x - 2.0; }, 0.0, 2.0), std::sqrt(2.0), 1e-12);
+  EXPECT_NEAR(brent_root([](double x) { return std::cos(x) - x; }, 0.0, 1.0), 0.7390851332151607,
+              1e-12);
+  EXPECT_THROW((void)brent_root([](double x) { return x * x + 1.0; }, -1.0, 1.0),
+               std::invalid_argument);
+}
+
+TEST(Roots, SafeguardedSecantConvergesAndStaysInTheBracket) {
+  // g(x) = x³ − 8, root 2; a poor first slope.
+  SafeguardedSecant s(1.0, 0.3);
+  double x = 1.0;
+  for (int i = 0; i < 60 && std::abs(x * x * x - 8.0) > 1e-12; ++i) x = s.next(x, x * x * x - 8.0);
+  EXPECT_NEAR(x, 2.0, 1e-10);
+  // Noisy g: still converges to within the noise.
+  SafeguardedSecant n(3.0, 0.3);
+  x = 3.0;
+  for (int i = 0; i < 200; ++i) {
+    const double noise = 1e-3 * std::sin(17.0 * i);
+    x = n.next(x, 3.0 * (x - 1.5) + noise);
+  }
+  EXPECT_NEAR(x, 1.5, 2e-3);
+  EXPECT_THROW(SafeguardedSecant(0.0), std::invalid_argument);
+}
+
+namespace {
+
+// A flow that knows momentum theory: towed axial velocity 1 − w(r) at the disk, the propeller
+// adds the induced velocity of an annulus-by-annulus actuator disk, the resistance grows with
+// thrust by a fixed thrust-deduction fraction, and everything relaxes toward its equilibrium
+// at a fixed rate per iteration (an unconverged "solver").
+class AnalyticFlow final : public FlowModel {
+ public:
+  AnalyticFlow(const PropellerGeometry& g, double ct0, double t_deduction, double rho, double u0,
+               double lpp, double relax)
+      : g_(g), ct0_(ct0), t_(t_deduction), rho_(rho), u0_(u0), lpp_(lpp), relax_(relax) {
+    const int nx = 4, ny = 24, nz = 24;
+    const Eigen::Vector3d lo = g.centre - Eigen::Vector3d(0.02, 0.6 * g.diameter, 0.6 * g.diameter);
+    const Eigen::Vector3d h =
+        Eigen::Vector3d(0.04 / nx, 1.2 * g.diameter / ny, 1.2 * g.diameter / nz);
+    for (int k = 0; k < nz; ++k)
+      for (int j = 0; j < ny; ++j)
+        for (int i = 0; i < nx; ++i) {
+          centres_.push_back(lo + h.cwiseProduct(Eigen::Vector3d(i + 0.5, j + 0.5, k + 0.5)));
+          half_.push_back(0.5 * h);
+          volumes_.push_back(h.prod());
+        }
+    disk_ = find_disk_cells(g, 0.1 * g.diameter, CellSet{centres_, volumes_, half_});
+    radius_.assign(centres_.size(), 0.0);
+    for (std::size_t m = 0; m < disk_.cell.size(); ++m) radius_[disk_.cell[m]] = disk_.radius[m];
+    vel_.resize(centres_.size());
+    for (std::size_t c = 0; c < centres_.size(); ++c) vel_[c] = Eigen::Vector3d(nominal(c), 0, 0);
+    ct_ = ct0_;
+  }
+  double nominal(std::size_t c) const {
+    const double r = radius_[c] > 0 ? radius_[c] : (centres_[c] - g_.centre).tail<2>().norm();
+    return 0.55 + 0.35 * std::min(1.0, r / g_.radius());  // a wake deepest at the hub
+  }
+  std::span<const Eigen::Vector3d> cell_centres() const override { return centres_; }
+  std::span<const double> cell_volumes() const override { return volumes_; }
+  std::span<const Eigen::Vector3d> cell_half_extents() const override { return half_; }
+  std::span<const Eigen::Vector3d> cell_velocities() const override { return vel_; }
+  void set_body_force(std::vector<Eigen::Vector3d> f) override { force_ = std::move(f); }
+  FlowStep iterate(int iterations) override {
+    // Thrust of the force now applied, and the equilibrium it drives.
+    double thrust = 0.0;
+    for (std::size_t c = 0; c < force_.size(); ++c) thrust += force_[c].x() * volumes_[c];
+    thrust *= rho_ * u0_ * u0_ / lpp_;
+    const HoughOrdway load(g_, 0.1 * g_.diameter, thrust, 0.0);
+    const double q = 0.5 * rho_ * u0_ * u0_ * s0_;
+    const double ct_eq = ct0_ + t_ * thrust / q;
+    for (int it = 0; it < iterations; ++it) {
+      for (std::size_t c = 0; c < centres_.size(); ++c) {
+        const double ue = nominal(c);
+        double up = 0.0;
+        if (radius_[c] > 0.0) {
+          const double tau = load.axial(radius_[c]) * 0.1 * g_.diameter / (rho_ * u0_ * u0_);
+          up = 0.5 * (-ue + std::sqrt(ue * ue + 2.0 * tau));  // τ = 2 u_p (u_e + u_p)
+        }
+        vel_[c].x() += relax_ * (ue + up - vel_[c].x());
+      }
+      ct_ += relax_ * (ct_eq - ct_);
+    }
+    return {iterations, true};
+  }
+  double resistance_coefficient() const override { return ct_; }
+  double wetted_surface() const override { return s0_; }
+  double reference_length() const override { return lpp_; }
+
+  const DiskCells& disk() const { return disk_; }
+
+ private:
+  PropellerGeometry g_;
+  double ct0_, t_, rho_, u0_, lpp_, relax_, s0_ = 8.0, ct_;
+  std::vector<Eigen::Vector3d> centres_, half_, vel_, force_;
+  std::vector<double> volumes_, radius_;
+  DiskCells disk_;
+};
+
+Propeller tanker_screw() {
+  return default_tanker_propeller(5.5172, 0.3586);
+}
+
+}  // namespace
+
+TEST(SelfPropulsionLoop, FindsTheClosedFormShipPoint) {
+  const Propeller p = tanker_screw();
+  Conditions c;
+  c.reynolds = 4.6e6;
+  c.scale_ratio = 58.0;
+  c.delta_cf = 0.0;
+  const double lpp = 5.5172, u0 = c.reynolds * c.nu / lpp, t_ded = 0.2;
+  AnalyticFlow flow(p.geometry, 4.2e-3, t_ded, c.rho, u0, lpp, 0.05);
+  Settings s;
+  s.iterations_per_update = 40;
+  s.towed_iterations = 10;
+  s.force_tolerance = 1e-4;
+  s.rate_tolerance = 1e-5;
+  s.max_updates = 200;
+  const SelfPropulsionResult r = run_self_propulsion(flow, p, c, s);
+  ASSERT_TRUE(r.converged) << r.updates;
+
+  // Closed form: R_SP = R_tow + t T, T = R_SP − SFC → T = (R_tow − SFC)/(1 − t).
+  const double q = 0.5 * c.rho * u0 * u0 * 8.0;
+  const double rt_tow = 4.2e-3 * q;
+  const double cf0m = 0.075 / std::pow(std::log10(c.reynolds) - 2, 2);
+  const double rn_s = c.reynolds * std::pow(58.0, 1.5) * c.nu / c.nu_ship;
+  const double cf0s = 0.075 / std::pow(std::log10(rn_s) - 2, 2);
+  const double sfc = q * (4.2e-3 / cf0m) * (cf0m - cf0s);
+  const double thrust = (rt_tow - sfc) / (1 - t_ded);
+  EXPECT_NEAR(r.sfc / sfc, 1.0, 1e-12);
+  EXPECT_NEAR(r.rt_tow / rt_tow, 1.0, 1e-12);
+  EXPECT_NEAR(r.thrust / thrust, 1.0, 5e-4);
+  EXPECT_NEAR(r.factors.one_minus_t, 1 - t_ded, 5e-4);
+  // The effective inflow recovers the towed (nominal) wake here: the flow has no interaction.
+  EXPECT_NEAR(r.one_minus_we, r.one_minus_wn, 1e-6);
+  // n from K_T(J)/J² = T/(ρ V_A² D²) at V_A = U (1 − w_n), solved here by bisection.
+  const double va = u0 * r.one_minus_wn, d = p.geometry.diameter;
+  const double target = thrust / (c.rho * va * va * d * d);
+  double a = 0.05, b = p.open_water->j_zero_thrust();
+  for (int i = 0; i < 200; ++i) {
+    const double m = 0.5 * (a + b);
+    (p.open_water->kt(m) / (m * m) > target ? a : b) = m;
+  }
+  EXPECT_NEAR(r.j, a, 1e-3);
+  EXPECT_NEAR(r.n / (va / (a * d)), 1.0, 1e-3);
+  // Prescribed body force: thrust identity gives J_T = J, so 1 − w_T = 1 − w_e and η_R = 1.
+  EXPECT_NEAR(r.factors.one_minus_wt, r.one_minus_we, 1e-3);
+  EXPECT_NEAR(r.factors.eta_r, 1.0, 1e-9);
+  EXPECT_NEAR(r.factors.dhp_w, 2 * std::numbers::pi * r.n * r.torque, 1e-9);
+  // The body force on the flow is the thrust found.
+  EXPECT_NEAR(r.axial_scale, 1.0, 5e-3);
+}
+
+TEST(SelfPropulsionLoop, ResultsAsJsonAndDiskFiles) {
+  const Propeller p = tanker_screw();
+  Conditions c;
+  c.reynolds = 4.6e6;
+  AnalyticFlow flow(p.geometry, 4.2e-3, 0.15, c.rho, c.reynolds * c.nu / 5.5172, 5.5172, 0.2);
+  Settings s;
+  s.iterations_per_update = 20;
+  const SelfPropulsionResult r = run_self_propulsion(flow, p, c, s);
+  const nlohmann::json j = to_json(r);
+  for (const char* k :
+       {"n", "kt", "kq", "thrust", "torque", "rt_tow", "rt_sp", "sfc", "thrust_deduction",
+        "wake_fraction_taylor", "eta0", "etaR", "etaD", "dhp_w", "dhp_ps", "J"}) {
+    ASSERT_TRUE(j.contains(k)) << k;
+    EXPECT_TRUE(j.at(k).is_number()) << k;
+  }
+  EXPECT_NEAR(j.at("thrust_deduction").get<double>(), 1 - r.factors.one_minus_t, 1e-15);
+  // Scale 1: the model is the ship, SFC = 0.
+  EXPECT_NEAR(r.sfc, 0.0, 1e-12);
+  const fs::path dir = fs::path(HULLOPT_BINARY_DIR) / "test_selfprop_loop_out";
+  fs::create_directories(dir);
+  write_disk_csv(dir / "disk.csv", r);
+  write_disk_vtk(dir / "disk.vtk", r);
+  std::ifstream csv(dir / "disk.csv");
+  std::string line;
+  int rows = -1;
+  while (std::getline(csv, line)) ++rows;
+  EXPECT_EQ(rows, static_cast<int>(flow.disk().cell.size()));
+  EXPECT_TRUE(fs::file_size(dir / "disk.vtk") > 100);
+}
+
+TEST(SelfPropulsionLoop, NoThrustNeededIsAClearError) {
+  const Propeller p = tanker_screw();
+  Conditions c;
+  c.reynolds = 4.6e6;
+  c.scale_ratio = 58.0;
+  c.delta_cf = -0.01;  // an absurd allowance that makes SFC exceed the resistance
+  AnalyticFlow flow(p.geometry, 4.2e-3, 0.2, c.rho, 1.0, 5.5172, 0.5);
+  try {
+    (void)run_self_propulsion(flow, p, c);
+    FAIL();
+  } catch (const PropellerError& e) {
+    EXPECT_NE(std::string(e.what()).find("no thrust"), std::string::npos) << e.what();
+  }
+}
