@@ -1,0 +1,182 @@
+#pragma once
+// Steady incompressible RANS on one structured block (docs/rans.md).
+//
+// Non-dimensional: lengths on L = grid.lpp, velocities on U0, p on rho U0^2 (p = 0 in the free
+// stream), nu = 1/Rn. Free stream U0 along +x. Cell-centred finite volumes on general curvilinear
+// hexahedra, SIMPLE/SIMPLEC with Rhie-Chow interpolation, bounded second-order upwind convection by
+// deferred correction, multigrid-preconditioned CG for the pressure correction.
+
+#include <Eigen/Core>
+
+#include <array>
+#include <cstddef>
+#include <filesystem>
+#include <functional>
+#include <memory>
+#include <span>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "hullopt/grid/structured_grid.hpp"
+
+namespace hullopt::rans {
+
+enum class TurbulenceModel { Laminar, BaldwinLomax, KOmegaSST };
+enum class Coupling { Simple, Simplec };
+
+/// Thrown by run() when the solution blows up (NaN, |u| far beyond the free stream, residual
+/// growth); the message names the iteration and the cell (i, j, k) and its position.
+class DivergenceError : public std::runtime_error {
+ public:
+  DivergenceError(const std::string& what, int iteration, std::array<int, 3> cell)
+      : std::runtime_error(what), iteration_(iteration), cell_(cell) {}
+  [[nodiscard]] int iteration() const { return iteration_; }
+  [[nodiscard]] std::array<int, 3> cell() const { return cell_; }
+
+ private:
+  int iteration_;
+  std::array<int, 3> cell_;
+};
+
+/// Bad settings or a grid the solver cannot use.
+class SetupError : public std::invalid_argument {
+ public:
+  using std::invalid_argument::invalid_argument;
+};
+
+struct Settings {
+  double reynolds = 1e6;  ///< Rn = U0 L / nu
+  TurbulenceModel model = TurbulenceModel::BaldwinLomax;
+  int max_iterations = 2000;
+  double residual_drop = 1e-4;  ///< stop when every normalised residual is below this ...
+  double force_tolerance =
+      1e-3;  ///< ... and C_T varies less than this (relative) over the last 10 %
+  int min_iterations = 50;
+  int threads = 0;  ///< 0 = all OpenMP threads
+
+  // Numerics (defaults suit ship grids; docs/rans.md).
+  Coupling coupling = Coupling::Simplec;
+  double velocity_relaxation = 0.8;
+  double pressure_relaxation = 1.0;  ///< SIMPLEC: 1; SIMPLE: about 1 - velocity_relaxation
+  bool bounded_convection = true;    ///< clip the linear-upwind face value between the two cells
+  int momentum_sweeps = 2;           ///< symmetric line Gauss-Seidel sweeps per momentum solve
+  double pressure_tolerance =
+      0.05;  ///< relative residual drop of the pressure correction per iteration
+  int pressure_max_iterations = 30;
+  double eddy_viscosity_relaxation = 0.5;
+
+  // Baldwin-Lomax (physics.md §5; AIAA 78-257). C_wk: the published 0.25 (CFL3D uses 1.0).
+  double bl_cwk = 0.25;
+  double bl_search_fraction =
+      0.5;  ///< F_max is searched up to this fraction of each line's length ...
+  double bl_max_distance = 0.2;  ///< ... and at most this far from the wall (on L)
+  double bl_peak_drop =
+      0.9;  ///< first-maximum rule: stop at the first peak F falls below this fraction of
+
+  /// Velocity on Inflow faces (and far-field inflow) at a non-dimensional position; empty: (1, 0,
+  /// 0).
+  std::function<Eigen::Vector3d(const Eigen::Vector3d&)> inflow_velocity;
+};
+
+/// Force coefficients on the Wall faces, C = F / (0.5 rho U0^2 S0), S0 = wall area.
+struct Forces {
+  double ct = 0.0, cf = 0.0, cp = 0.0;  ///< x components: total, friction, pressure
+  Eigen::Vector3d total = Eigen::Vector3d::Zero();
+  Eigen::Vector3d friction = Eigen::Vector3d::Zero();
+  Eigen::Vector3d pressure = Eigen::Vector3d::Zero();
+  double s0 = 0.0;  ///< wall area [m^2]
+};
+
+/// Forces in newtons at model scale: F = C * 0.5 rho U0^2 S0.
+struct ForcesNewton {
+  Eigen::Vector3d total, friction, pressure;
+};
+ForcesNewton to_newtons(const Forces& f, double rho, double u0);
+
+struct IterationRecord {
+  int iteration = 0;
+  double mass = 0.0;                 ///< normalised continuity residual
+  std::array<double, 3> momentum{};  ///< normalised momentum residuals
+  double ct = 0.0, cf = 0.0, cp = 0.0;
+  int pressure_iterations = 0;
+};
+
+struct RunReport {
+  int iterations = 0;        ///< done in this call
+  int total_iterations = 0;  ///< since the start of the state
+  bool converged = false;
+  std::vector<IterationRecord> history;  ///< this call's iterations
+};
+
+/// Everything the next iteration depends on: restart from it gives the continuous run's results.
+struct State {
+  std::vector<Eigen::Vector3d> velocity;
+  std::vector<double> pressure, eddy_viscosity;
+  std::array<std::vector<double>, 3> face_flux;
+  std::array<double, 4> residual_scale{};
+  int iterations = 0;
+  std::vector<IterationRecord> history;  ///< all iterations so far (for the stop criterion)
+};
+
+/// Nominal wake on a polar grid over a disk normal to x: radius rp, hub radius rh, centre (y, z).
+struct WakeSpec {
+  double x = 0.0;  ///< plane position [m], ship frame
+  double y = 0.0, z = 0.0;
+  double radius = 0.0, hub_radius = 0.0;
+  int radial = 10, angular = 36;
+};
+struct WakeSample {
+  double r = 0.0, theta = 0.0;         ///< [m], [rad] (theta from +z towards +y)
+  Eigen::Vector3d position, velocity;  ///< position [m]; velocity u/U0
+};
+struct WakeField {
+  std::vector<WakeSample> samples;
+  double mean_axial = 0.0;  ///< 1 - w_n: area-weighted mean u/U0 over the disk, hub excluded
+};
+
+struct WallStatistics {
+  double yplus_mean = 0.0, yplus_max = 0.0;
+  std::size_t wall_faces = 0;
+};
+
+class Solver {
+ public:
+  Solver(const grid::StructuredGrid& grid, Settings settings);
+  ~Solver();
+  Solver(Solver&&) noexcept;
+  Solver& operator=(Solver&&) noexcept;
+
+  [[nodiscard]] std::size_t cell_count() const;
+  [[nodiscard]] std::array<int, 3> cell_dims() const;
+  [[nodiscard]] std::span<const Eigen::Vector3d> cell_centres() const;     ///< ship frame [m]
+  [[nodiscard]] std::span<const double> cell_volumes() const;              ///< [m^3]
+  [[nodiscard]] std::span<const Eigen::Vector3d> cell_velocities() const;  ///< u/U0
+  [[nodiscard]] std::span<const double> cell_pressures() const;            ///< p/(rho U0^2)
+  [[nodiscard]] std::span<const double> eddy_viscosity() const;            ///< nu_t Rn (nu_t / nu)
+  [[nodiscard]] const Settings& settings() const;
+
+  /// Per cell, f* = f Lpp / (rho U0^2); empty = none. Throws SetupError on a wrong size or NaN.
+  void set_body_force(std::vector<Eigen::Vector3d> f);
+
+  /// Iterate from the current state until converged or max_iterations more iterations.
+  RunReport run(int max_iterations);
+
+  [[nodiscard]] Forces forces() const;
+  [[nodiscard]] WallStatistics wall_statistics() const;
+  [[nodiscard]] WakeField nominal_wake(const WakeSpec& spec) const;
+  /// Velocity (u/U0) at a point [m], from the nearest cell and its gradient.
+  [[nodiscard]] Eigen::Vector3d velocity_at(const Eigen::Vector3d& x) const;
+
+  [[nodiscard]] State state() const;
+  void set_state(State s);
+
+  /// VTK XML structured grid: velocity, pressure, cp, eddy viscosity, y+, wall shear, surface cp.
+  void write_vtk(const std::filesystem::path& file) const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace hullopt::rans
