@@ -3,3 +3,11 @@ hullopt_test(test_hull_reference SOURCES test_hull_reference.cpp
              LIBS hullopt::nurbs hullopt::iges hullopt_occt LABELS app)
 hullopt_test(test_hull_cli SOURCES test_hull_cli.cpp LIBS nlohmann_json::nlohmann_json LABELS app)
 add_dependencies(test_hull_cli hullopt)
+# Design studies (issue 9): study file, correlation, pipeline stages; the CLI end to end.
+if(TARGET hullopt_study AND TARGET hullopt_optimizer AND TARGET hullopt_zigzag)
+  hullopt_test(test_study SOURCES test_study.cpp LIBS hullopt::study LABELS app study)
+  # Runs real studies (a kill -9 and resume among them): about 45 s in Release on 2 cores.
+  hullopt_test(test_study_cli SOURCES test_study_cli.cpp LIBS hullopt::optimizer nlohmann_json::nlohmann_json
+               LABELS app study slow)
+  add_dependencies(test_study_cli hullopt)
+endif()

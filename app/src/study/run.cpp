@@ -1,0 +1,410 @@
+// `study run`: the ship pipeline as an optimizer Problem, evaluated through the optimizer's study
+// engine (cache, SQLite database committed per evaluation, resume by replay). Design folders are
+// numbered in the order the algorithm first asks for a design; because a resumed run replays the
+// same requests, a design keeps its number across a resume.
+#include <fmt/format.h>
+
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <fstream>
+#include <iostream>
+#include <limits>
+#include <map>
+#include <mutex>
+#include <sstream>
+#include <thread>
+
+#include "hullopt/optimizer/export.hpp"
+#include "hullopt/optimizer/moga.hpp"
+#include "hullopt/optimizer/nsga2.hpp"
+#include "hullopt/optimizer/pareto.hpp"
+#include "hullopt/optimizer/sqp.hpp"
+#include "hullopt/optimizer/study.hpp"
+#include "hullopt/study/study.hpp"
+
+namespace hullopt::study {
+namespace {
+
+namespace fs = std::filesystem;
+using json = nlohmann::json;
+using opt::Vec;
+
+std::string duration_text(double s) {
+  if (!std::isfinite(s) || s < 0) return "?";
+  if (s < 90) return fmt::format("{:.0f} s", s);
+  if (s < 5400) return fmt::format("{:.0f} min", s / 60);
+  return fmt::format("{:.1f} h", s / 3600);
+}
+
+// Thread-safe design numbering: first request order.
+class Numbering {
+ public:
+  int number(const Vec& x) {
+    std::lock_guard<std::mutex> l(m_);
+    auto [it, fresh] = n_.try_emplace(x, static_cast<int>(n_.size()) + 1);
+    (void)fresh;
+    return it->second;
+  }
+  std::optional<int> find(const Vec& x) const {
+    std::lock_guard<std::mutex> l(m_);
+    if (auto it = n_.find(x); it != n_.end()) return it->second;
+    return std::nullopt;
+  }
+
+ private:
+  mutable std::mutex m_;
+  std::map<Vec, int> n_;
+};
+
+// Progress of a run: counts, timing, best values; printed as each evaluation is committed.
+struct Progress {
+  const StudyConfig* c = nullptr;
+  bool json_lines = false;
+  std::ostream* os = nullptr;
+  long total = 0;
+  int generation = 0, generations = 1;
+  long computed = 0, failed = 0, infeasible = 0, cached = 0;
+  long in_batch = 0, done_in_batch = 0;
+  double wall_sum = 0;
+  int workers = 1;
+  std::vector<double> best;
+  std::chrono::steady_clock::time_point t0 = std::chrono::steady_clock::now();
+
+  void done(const opt::Evaluation& e, int number) {
+    ++computed;
+    ++done_in_batch;
+    wall_sum += e.wall_s;
+    // Designs stopped at the geometric gate reach the optimizer as failures; count them apart.
+    const bool gated = !e.ok() && e.error.rfind("infeasible", 0) == 0;
+    if (gated)
+      ++infeasible;
+    else if (!e.ok())
+      ++failed;
+    if (e.ok() && opt::violation(e.out) == 0.0) {
+      if (best.empty()) best.assign(e.out.f.size(), HUGE_VAL);
+      for (std::size_t i = 0; i < e.out.f.size(); ++i) best[i] = std::min(best[i], e.out.f[i]);
+    }
+    const long finished = computed + cached;
+    const double mean = wall_sum / static_cast<double>(computed);
+    const double eta = static_cast<double>(std::max(0L, total - finished)) * mean / workers;
+    const long running = std::max(0L, std::min<long>(workers, in_batch - done_in_batch));
+    if (json_lines) {
+      json j{{"event", "evaluation"},
+             {"design", number},
+             {"status", std::string(opt::to_string(e.status))},
+             {"wall_s", e.wall_s},
+             {"generation", generation},
+             {"generations", generations},
+             {"done", finished},
+             {"total", total},
+             {"running", running},
+             {"failed", failed},
+             {"infeasible", infeasible},
+             {"cached", cached},
+             {"mean_wall_s", mean},
+             {"eta_s", eta}};
+      if (!e.ok()) j["error"] = e.error;
+      if (!best.empty()) j["best"] = best;
+      *os << j.dump() << std::endl;
+      return;
+    }
+    std::string b;
+    for (std::size_t i = 0; i < best.size() && i < c->objectives.size(); ++i)
+      b += fmt::format(" {} {:.5g}", c->objectives[i], best[i]);
+    *os << fmt::format(
+        "gen {}/{} | done {}/{} running {} infeasible {} failed {} | design {:04d} {} {:.1f} s | "
+        "{:.1f} s/eval, ETA {} | best{}\n",
+        generation + 1, generations, finished, total, running, infeasible, failed, number,
+        gated    ? "infeasible"
+        : e.ok() ? (opt::violation(e.out) > 0 ? "infeasible" : "ok")
+                 : "FAILED",
+        e.wall_s, mean, duration_text(eta), b.empty() ? " -" : b);
+    if (!e.ok()) *os << "    " << e.error << "\n";
+    os->flush();
+  }
+};
+
+// Passes each result on to the study engine (which commits it) and then reports it.
+class ProgressEvaluator final : public opt::Evaluator {
+ public:
+  ProgressEvaluator(opt::Evaluator& inner, Progress& p, Numbering& n)
+      : inner_(inner), p_(p), n_(n) {}
+  void run(const opt::Problem& p, const std::vector<Vec>& xs, const opt::DoneFn& done) override {
+    p_.in_batch = static_cast<long>(xs.size());
+    p_.done_in_batch = 0;
+    inner_.run(p, xs, [&](std::size_t i, opt::Evaluation e) {
+      const opt::Evaluation copy = e;
+      done(i, std::move(e));
+      p_.done(copy, n_.find(copy.x).value_or(0));
+    });
+  }
+  int workers() const override { return inner_.workers(); }
+
+ private:
+  opt::Evaluator& inner_;
+  Progress& p_;
+  Numbering& n_;
+};
+
+std::string read_text(const fs::path& f) {
+  std::ifstream in(f, std::ios::binary);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+// Which top-level part of two configurations differs, for the resume error.
+std::string first_difference(const json& a, const json& b) {
+  for (auto it = a.begin(); it != a.end(); ++it)
+    if (!b.contains(it.key()) || b.at(it.key()) != it.value()) return it.key();
+  for (auto it = b.begin(); it != b.end(); ++it)
+    if (!a.contains(it.key())) return it.key();
+  return "";
+}
+
+}  // namespace
+
+std::string design_folder_name(int number) {
+  return fmt::format("{:04d}", number);
+}
+
+json run_study(const fs::path& study_file, const RunOptions& o) {
+  std::ostream& out = o.out ? *o.out : std::cout;
+  std::ostream& err = o.json ? out : (o.err ? *o.err : std::cerr);
+  StudyConfig c = load_study(study_file);
+  if (o.workers) {
+    if (*o.workers < 1) throw StudyError(fmt::format("--workers {} must be >= 1", *o.workers));
+    c.optimizer.workers = *o.workers;
+  }
+  if (c.optimizer.mpi)
+    throw StudyError(c.file.string() +
+                     ": optimizer.mpi: MPI evaluation is not wired into `study run` yet; use "
+                     "workers = N (threads) on one machine");
+  // Refuse a study that needs a stage this build lacks: every evaluation would be a failure,
+  // and those failures would be served from the database after a rebuild.
+  for (Stage s : needed_stages(c)) {
+    if (s == Stage::towed || s == Stage::selfprop) {
+      const auto why = stage_unavailable(s == Stage::towed ? "towed" : "selfprop");
+      if (why) {
+        std::string users;
+        for (const auto& q : c.objectives)
+          if (find_quantity(q)->stage >= Stage::towed && find_quantity(q)->stage <= s)
+            users += " " + q;
+        throw StudyError(
+            c.file.string() + ": the objectives and constraints need the " + to_string(s) +
+            " stage (" + (users.empty() ? "constraints" : "objectives" + users) + "): " + *why +
+            "; choose objectives from the stages that are (e.g. OSA and wetted_surface)");
+      }
+    }
+  }
+
+  fs::create_directories(c.output / "designs");
+  const fs::path db_path = c.output / "study.sqlite";
+  const std::string config_json = result_defining_json(c);
+  const bool exists = fs::exists(db_path);
+  std::unique_ptr<opt::StudyDb> db;
+  try {
+    db = std::make_unique<opt::StudyDb>(db_path.string());
+  } catch (const std::exception& e) {
+    throw StudyError(e.what());
+  }
+  const auto stored = db->meta("config");
+  if (stored && !o.resume)
+    throw StudyError(
+        fmt::format("'{}' already holds this study's results; pass --resume to continue it, or "
+                    "set study.output to another folder",
+                    c.output.string()));
+  if (!stored && o.resume && exists && db->count_evaluations() > 0)
+    throw StudyError(db_path.string() + ": --resume: the database holds no study configuration");
+  if (stored && *stored != config_json) {
+    const std::string key = first_difference(json::parse(*stored), json::parse(config_json));
+    throw StudyError(fmt::format(
+        "{}: --resume: the study file's [{}] differs from the study stored in '{}'; "
+        "resume with the file as it was, or start a new study with another study.output",
+        c.file.string(), key, db_path.string()));
+  }
+
+  const Parents parents = load_parents(c);
+  auto pipeline = std::make_shared<Pipeline>(c, parents);
+  const auto vars = c.free_variables();
+  const bool sqp = c.optimizer.algorithm == "sqp";
+
+  opt::Problem p;
+  p.name = "study:" + c.name;
+  for (const auto& v : vars) {
+    p.lower.push_back(v.lower);
+    p.upper.push_back(v.upper);
+  }
+  p.n_obj = sqp ? 1 : c.objectives.size();
+  p.n_ineq = c.constraints.size();
+  std::size_t sqp_index = 0;
+  for (std::size_t i = 0; i < c.objectives.size(); ++i)
+    if (c.objectives[i] == c.optimizer.objective) sqp_index = i;
+  auto numbering_ptr = std::make_shared<Numbering>();
+  Numbering& numbering = *numbering_ptr;
+  const fs::path designs = c.output / "designs";
+  const int delay = o.delay_ms;
+  // Holds only shared or copied state: a timed-out evaluation may finish after the run returns.
+  p.evaluate = [pipeline, numbering_ptr, designs, delay, sqp, sqp_index](
+                   std::span<const double> x, const opt::EvalContext& ctx) {
+    const StudyConfig& cfg = pipeline->config();
+    if (delay > 0) std::this_thread::sleep_for(std::chrono::milliseconds(delay));
+    const Vec xv(x.begin(), x.end());
+    const int n = numbering_ptr->number(xv);
+    const fs::path folder = designs / design_folder_name(n);
+    const DesignPoint d = design_from_vector(cfg, x);
+    const EvaluationResult r = pipeline->evaluate(d, folder, ctx.cancel);
+    json dj{{"number", n},  {"x", xv},      {"T", d.t},
+            {"dCp", d.dcp}, {"dLp", d.dlp}, {"key", opt::design_key(xv)}};
+    try {
+      write_file_atomic(folder / "design.json", dj.dump(2));
+    } catch (const std::exception&) {
+    }
+    if (r.status != "ok") throw std::runtime_error(r.reason);
+    opt::Outcome outcome;
+    outcome.f = sqp ? Vec{r.objectives.at(sqp_index)} : r.objectives;
+    outcome.g = r.constraints;
+    return outcome;
+  };
+  if (sqp)
+    p.x0 = c.optimizer.x0.empty() ? std::optional<Vec>{} : std::optional<Vec>{c.optimizer.x0};
+
+  opt::FailurePolicy policy = opt::failure_policy_from_string(c.optimizer.on_failure);
+  opt::ThreadPoolEvaluator pool(c.optimizer.workers, c.optimizer.timeout_s);
+  Progress prog;
+  prog.c = &c;
+  prog.json_lines = o.json;
+  prog.os = &err;
+  prog.workers = c.optimizer.workers;
+  const auto parent_points = parent_designs(c);
+  const long n_parents = c.optimizer.evaluate_parents ? static_cast<long>(parent_points.size()) : 0;
+  prog.total = sqp ? c.optimizer.max_evaluations + n_parents
+                   : static_cast<long>(c.optimizer.pop) * c.optimizer.generations + n_parents;
+  prog.generations = sqp ? 1 : c.optimizer.generations;
+  ProgressEvaluator ev(pool, prog, numbering);
+
+  if (!stored) {
+    db->set_meta("config", config_json);
+    db->set_meta("study_file", c.file.string());
+    db->set_meta("study_toml", read_text(c.file));
+    db->set_meta("problem", json{{"name", p.name},
+                                 {"lower", p.lower},
+                                 {"upper", p.upper},
+                                 {"objectives", p.n_obj},
+                                 {"inequalities", p.n_ineq}}
+                                .dump());
+    db->set_meta("code_version", std::string("hullopt ") + HULLOPT_VERSION);
+    db->set_meta("created", std::to_string(opt::unix_now()));
+  }
+  db->set_meta("status", "running");
+  std::vector<std::string> names;
+  for (const auto& v : vars) names.push_back(v.name);
+  db->set_meta("variables", json(names).dump());
+
+  opt::Study st(p, ev, db.get(), policy);
+  auto batch = [&](const std::vector<Vec>& xs) {
+    for (const auto& x : xs) numbering.number(x);
+    const long cached_before = st.cached();
+    auto r = st.evaluate(xs);
+    prog.cached += st.cached() - cached_before;
+    return r;
+  };
+  auto record = st.generation_recorder();
+  auto on_gen = [&](int gen, const std::vector<opt::Individual>& pop, const std::string& rng) {
+    record(gen, pop, rng);
+    prog.generation = gen + 1;
+  };
+  if (!o.json)
+    err << fmt::format(
+        "study '{}': {} {} variable(s) [{}], objectives [{}], {} evaluations planned, {} "
+        "worker(s); output {}\n",
+        c.name, c.optimizer.algorithm, vars.size(), fmt::join(names, ", "),
+        fmt::join(c.objectives, ", "), prog.total, c.optimizer.workers, c.output.string());
+
+  json summary{{"study", c.name},
+               {"output", c.output.string()},
+               {"algorithm", c.optimizer.algorithm},
+               {"seed", c.optimizer.seed},
+               {"resumed", o.resume && stored.has_value()}};
+  std::vector<std::string> stage_names;
+  for (Stage s : needed_stages(c)) stage_names.push_back(to_string(s));
+  summary["stages"] = stage_names;
+  if (n_parents > 0) {
+    std::vector<Vec> xs;
+    for (const auto& d : parent_points) xs.push_back(vector_from_design(c, d));
+    batch(xs);
+  }
+  if (sqp) {
+    opt::SqpOptions so;
+    so.fd_step = c.optimizer.fd_step;
+    so.scheme =
+        c.optimizer.fd_scheme == "forward" ? opt::FdScheme::forward : opt::FdScheme::central;
+    so.max_evaluations = c.optimizer.max_evaluations;
+    if (!c.optimizer.x0.empty()) so.x0 = c.optimizer.x0;
+    const auto r = opt::sqp(p, so, batch);
+    summary["best"] = {
+        {"x", r.x}, {"f", r.f}, {"cv", r.cv}, {"design", numbering.find(r.x).value_or(0)}};
+    summary["stop_reason"] = r.stop_reason;
+    summary["evaluations"] = r.evaluations;
+  } else {
+    opt::PopulationResult r;
+    if (c.optimizer.algorithm == "nsga2") {
+      opt::Nsga2Options no;
+      no.pop = static_cast<std::size_t>(c.optimizer.pop);
+      no.generations = c.optimizer.generations;
+      no.seed = c.optimizer.seed;
+      no.crossover_rate = c.optimizer.crossover_rate;
+      no.mutation_rate = c.optimizer.mutation_rate;
+      r = opt::nsga2(p, no, batch, on_gen);
+    } else {
+      opt::MogaOptions mo;
+      mo.pop = static_cast<std::size_t>(c.optimizer.pop);
+      mo.generations = c.optimizer.generations;
+      mo.seed = c.optimizer.seed;
+      mo.crossover_rate = c.optimizer.crossover_rate;
+      mo.mutation_rate = c.optimizer.mutation_rate;
+      mo.elitist = c.optimizer.elitist;
+      r = opt::moga(p, mo, batch, on_gen);
+    }
+    json pareto = json::array();
+    for (const auto& ind : r.pareto)
+      pareto.push_back({{"design", numbering.find(ind.x).value_or(0)}, {"x", ind.x}, {"f", ind.f}});
+    summary["pareto"] = pareto;
+    summary["evaluations"] = r.evaluations;
+  }
+  summary["computed"] = st.computed();
+  summary["cached"] = st.cached();
+  summary["failed"] = st.failed();
+  db->set_meta("status", "finished");
+  const auto evs = db->evaluations();
+  summary["stored_evaluations"] = evs.size();
+  opt::write_evaluations_csv(evs, (c.output / "evaluations.csv").string());
+  opt::write_pareto_csv(evs, (c.output / "pareto.csv").string());
+  write_file_atomic(c.output / "summary.json", summary.dump(2));
+  if (o.json) {
+    json fin = summary;
+    fin["event"] = "finished";
+    out << fin.dump() << std::endl;
+  } else {
+    out << fmt::format(
+        "study '{}' finished: {} evaluations requested, {} computed now, {} from the database, {} "
+        "failed\n",
+        c.name, summary["evaluations"].get<long>(), st.computed(), st.cached(), st.failed());
+    if (summary.contains("pareto")) {
+      out << fmt::format("Pareto set: {} design(s)\n", summary["pareto"].size());
+      for (const auto& d : summary["pareto"])
+        out << fmt::format("  design {:04d}  x = {}  f = {}\n", d["design"].get<int>(),
+                           d["x"].dump(), d["f"].dump());
+    } else {
+      out << fmt::format("best: design {:04d} x = {} f = {} ({})\n",
+                         summary["best"]["design"].get<int>(), summary["best"]["x"].dump(),
+                         summary["best"]["f"].dump(), summary["stop_reason"].get<std::string>());
+    }
+    out << "results in " << c.output.string() << " (hullopt study report " << c.output.string()
+        << ")\n";
+  }
+  return summary;
+}
+
+}  // namespace hullopt::study

@@ -1,0 +1,243 @@
+// The study library: study-file errors (key, file, line), correlation curves against hand-worked
+// least squares, and the pipeline's stages on the example parents.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <string>
+
+#include "hullopt/study/config.hpp"
+#include "hullopt/study/correlation.hpp"
+#include "hullopt/study/pipeline.hpp"
+
+namespace fs = std::filesystem;
+namespace st = hullopt::study;
+
+namespace {
+
+const fs::path kFile = "/studies/s.toml";
+
+std::string hull(const char* name) {
+  return std::string(HULLOPT_SOURCE_DIR) + "/examples/hulls/" + name;
+}
+
+std::string two_parents() {
+  return "[[parents]]\nfile = \"" + hull("tanker_v.igs") +
+         "\"\nname = \"V\"\n\n[[parents]]\nfile = \"" + hull("tanker_u.igs") + "\"\nname = \"U\"\n";
+}
+
+// The message of the StudyError that parsing `text` throws ("" when it parses).
+std::string error_of(const std::string& text) {
+  try {
+    st::parse_study(text, kFile);
+  } catch (const st::StudyError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+}  // namespace
+
+TEST(StudyConfig, DefaultsAreThePapersProblem) {
+  const auto c = st::parse_study(two_parents(), kFile);
+  EXPECT_EQ(c.parents.size(), 2u);
+  EXPECT_EQ(c.parents[0].name, "V");
+  EXPECT_EQ(c.objectives, (std::vector<std::string>{"DHP", "OSA"}));
+  ASSERT_EQ(c.constraints.size(), 1u);  // ∇/∇_ref >= 0.998 by default (Table III)
+  EXPECT_EQ(c.constraints[0].quantity, "displacement_ratio");
+  EXPECT_DOUBLE_EQ(*c.constraints[0].min, 0.998);
+  EXPECT_DOUBLE_EQ(c.design.dcp_max, 0.01);
+  EXPECT_DOUBLE_EQ(c.design.dlp_max, 0.02);
+  EXPECT_EQ(c.free_variables().size(), 3u);
+  EXPECT_EQ(c.optimizer.algorithm, "moga");
+  EXPECT_DOUBLE_EQ(c.optimizer.crossover_rate, 1.0);
+  EXPECT_DOUBLE_EQ(c.optimizer.mutation_rate, 0.02);
+  EXPECT_DOUBLE_EQ(c.condition.reynolds, 3.11e6);
+  EXPECT_EQ(c.output, fs::path("/studies/out-s"));
+}
+
+TEST(StudyConfig, RelativePathsAreTakenFromTheStudyFilesFolder) {
+  const auto c = st::parse_study(
+      "[study]\noutput = \"res\"\n[[parents]]\nfile = \"../hulls/a.igs\"\n[design]\nT = 0\n",
+      kFile);
+  EXPECT_EQ(c.output, fs::path("/studies/res"));
+  EXPECT_EQ(c.parents[0].file, fs::path("/hulls/a.igs"));
+  EXPECT_EQ(c.parents[0].name, "a");
+}
+
+TEST(StudyConfig, UnknownKeyNamesTheKeyTheFileAndTheLine) {
+  const std::string e = error_of(two_parents() + "\n[grid]\nlevel = \"coarse\"\nlevle = 3\n");
+  EXPECT_NE(e.find("/studies/s.toml:11"), std::string::npos) << e;
+  EXPECT_NE(e.find("'grid.levle'"), std::string::npos) << e;
+  EXPECT_NE(e.find("unknown key"), std::string::npos) << e;
+  const std::string top = error_of(two_parents() + "[gird]\nlevel = \"coarse\"\n");
+  EXPECT_NE(top.find("'gird'"), std::string::npos) << top;
+  EXPECT_NE(top.find(":8"), std::string::npos) << top;
+  const std::string in_parent =
+      error_of("[[parents]]\nfile = \"a.igs\"\nunits = \"mm\"\n[design]\nT = 0\n");
+  EXPECT_NE(in_parent.find("'parents[0].units'"), std::string::npos) << in_parent;
+  EXPECT_NE(in_parent.find(":3"), std::string::npos) << in_parent;
+}
+
+TEST(StudyConfig, WrongTypesAreErrors) {
+  EXPECT_NE(error_of(two_parents() + "[condition]\nreynolds = \"high\"\n")
+                .find("'condition.reynolds': must be a number"),
+            std::string::npos);
+  EXPECT_NE(error_of(two_parents() + "[optimizer]\npop = 10.5\n")
+                .find("'optimizer.pop': must be an integer"),
+            std::string::npos);
+  EXPECT_NE(error_of(two_parents() + "[objectives]\nminimize = \"DHP\"\n").find("array of strings"),
+            std::string::npos);
+  EXPECT_NE(error_of("grid = 3\n" + two_parents()).find("must be a table"), std::string::npos);
+  const std::string e = error_of(two_parents() + "[design]\nT = [0, \"one\"]\n");
+  EXPECT_NE(e.find("'design.T'"), std::string::npos) << e;
+  EXPECT_NE(e.find(":9"), std::string::npos) << e;
+}
+
+TEST(StudyConfig, ImpossibleValuesAreErrors) {
+  auto has = [](const std::string& e, const std::string& what) {
+    return e.find(what) != std::string::npos ? ::testing::AssertionSuccess()
+                                             : ::testing::AssertionFailure() << e;
+  };
+  EXPECT_TRUE(has(error_of(two_parents() + "[condition]\nreynolds = -1.0\n"),
+                  "'condition.reynolds': -1 is not allowed"));
+  EXPECT_TRUE(has(error_of(two_parents() + "[design]\ndCp = [-2.0, 1.0]\n"),
+                  "'design.dCp': the range must lie within [-1, 1]"));
+  EXPECT_TRUE(
+      has(error_of(two_parents() + "[design]\nT = [0.8, 0.2]\n"), "lower bound above upper bound"));
+  EXPECT_TRUE(has(error_of(two_parents() + "[design]\nT = 0\ndCp = 0\ndLp = 0\n"),
+                  "no free design variable"));
+  EXPECT_TRUE(has(error_of(two_parents() + "[objectives]\nminimize = [\"DHP\", \"speed\"]\n"),
+                  "unknown quantity 'speed'"));
+  EXPECT_TRUE(has(error_of(two_parents() + "[objectives]\nminimize = [\"DHP\"]\n"),
+                  "needs two or more objectives"));
+  EXPECT_TRUE(has(error_of(two_parents() + "[optimizer]\nalgorithm = \"pso\"\n"),
+                  "'optimizer.algorithm': 'pso' is not one of"));
+  EXPECT_TRUE(
+      has(error_of(two_parents() + "[manoeuvring]\ntest = \"10-10\"\n"), "'manoeuvring.test'"));
+  EXPECT_TRUE(has(error_of(two_parents() + "[[constraints]]\nquantity = \"cb\"\n"),
+                  "give min, max or both"));
+  EXPECT_TRUE(has(
+      error_of(two_parents() +
+               "[[correlation]]\nquantity = \"DHP\"\ncomputed = [1.0, 2.0]\nmeasured = [1.0]\n"),
+      "one measured value per computed value"));
+  EXPECT_TRUE(has(error_of("[design]\nT = [0, 1]\n"), "[[parents]]"));
+  EXPECT_TRUE(has(error_of("[[parents]]\nfile = \"a.igs\"\n[design]\nT = [0, 1]\n"),
+                  "blending needs two parents"));
+  EXPECT_TRUE(has(error_of(two_parents() + "[study\n"), "/studies/s.toml:8"));  // TOML syntax error
+}
+
+TEST(StudyConfig, ResultDefiningJsonIgnoresWorkers) {
+  const auto a = st::parse_study(two_parents() + "[optimizer]\nworkers = 1\n", kFile);
+  const auto b = st::parse_study(two_parents() + "[optimizer]\nworkers = 4\n", kFile);
+  const auto c = st::parse_study(two_parents() + "[optimizer]\nseed = 2\n", kFile);
+  EXPECT_EQ(st::result_defining_json(a), st::result_defining_json(b));
+  EXPECT_NE(st::result_defining_json(a), st::result_defining_json(c));
+}
+
+// Least squares worked by hand: points (0, 0), (1, 1), (2, 1): c̄ = 1, m̄ = 2/3, Σ(c − c̄)² = 2,
+// Σ(c − c̄)(m − m̄) = 1, so a = 1/2 and b = 2/3 − 1/2 = 1/6.
+TEST(Correlation, LinearLeastSquares) {
+  const auto l = st::fit_correlation({"DHP", {0.0, 1.0, 2.0}, {0.0, 1.0, 1.0}, "linear"});
+  EXPECT_NEAR(l.a, 0.5, 1e-15);
+  EXPECT_NEAR(l.b, 1.0 / 6.0, 1e-15);
+  // Exact data on a line is reproduced: measured = 0.9 computed + 12.
+  const auto e =
+      st::fit_correlation({"DHP", {100.0, 120.0, 150.0}, {102.0, 120.0, 147.0}, "linear"});
+  EXPECT_NEAR(e.a, 0.9, 1e-12);
+  EXPECT_NEAR(e.b, 12.0, 1e-9);
+}
+
+TEST(Correlation, ProportionalAndOnePair) {
+  // Through the origin: a = Σcm / Σc² = (1·2 + 2·3) / (1 + 4) = 8/5.
+  const auto p = st::fit_correlation({"OSA", {1.0, 2.0}, {2.0, 3.0}, "proportional"});
+  EXPECT_NEAR(p.a, 1.6, 1e-15);
+  EXPECT_EQ(p.b, 0.0);
+  const auto one = st::fit_correlation({"OSA", {8.0}, {6.0}, "linear"});
+  EXPECT_NEAR(one.a, 0.75, 1e-15);
+  EXPECT_EQ(one.b, 0.0);
+}
+
+TEST(Correlation, AppliedToItsQuantityOnlyIdentityElsewhere) {
+  const st::Correlations c({{"DHP", {0.0, 1.0, 2.0}, {0.0, 1.0, 1.0}, "linear"}});
+  const auto out = c.apply({{"DHP", 4.0}, {"OSA", 7.5}});
+  EXPECT_NEAR(out.at("DHP"), 0.5 * 4.0 + 1.0 / 6.0, 1e-14);
+  EXPECT_EQ(out.at("OSA"), 7.5);
+  EXPECT_EQ(st::Correlations{}.apply({{"DHP", 4.0}}).at("DHP"), 4.0);
+}
+
+TEST(StudyPipeline, DesignVectorHoldsTheFreeVariablesOnly) {
+  auto c =
+      st::parse_study(two_parents() + "[design]\nT = [0, 1]\ndCp = 0.25\ndLp = [-1, 1]\n", kFile);
+  const std::vector<double> x{0.3, -0.5};
+  const auto d = st::design_from_vector(c, x);
+  EXPECT_EQ(d.t, 0.3);
+  EXPECT_EQ(d.dcp, 0.25);
+  EXPECT_EQ(d.dlp, -0.5);
+  EXPECT_EQ(st::vector_from_design(c, d), x);
+}
+
+TEST(StudyPipeline, ConstraintValuesAreScaledByTheirBound) {
+  const st::ConstraintSpec k{"displacement_ratio", 0.998, std::nullopt};
+  EXPECT_NEAR(st::constraint_value(k, 0.998), 0.0, 1e-16);
+  EXPECT_GT(st::constraint_value(k, 0.99), 0.0);
+  EXPECT_NEAR(st::constraint_value(k, 1.0), -0.002 / 0.998, 1e-15);
+  const st::ConstraintSpec both{"OSA", 2.0, 10.0};
+  EXPECT_NEAR(st::constraint_value(both, 12.0), 0.2, 1e-15);
+  EXPECT_NEAR(st::constraint_value(both, 1.0), 0.5, 1e-15);
+}
+
+TEST(StudyPipeline, ParentsAreReproducedAndTheStagesRecordTheirFailures) {
+  const auto c = st::parse_study(
+      two_parents() + "[objectives]\nminimize = [\"OSA\", \"wetted_surface\"]\n", kFile);
+  const st::Parents p = st::load_parents(c);
+  ASSERT_EQ(p.hulls.size(), 2u);
+  // T = 0 and T = 1 give the parents (Eq. 11), so their hydrostatics are the parents' own.
+  for (int k = 0; k < 2; ++k) {
+    const auto hull = st::modify_stage(p, c.design, {static_cast<double>(k), 0.0, 0.0});
+    const auto h = hullopt::nurbs::hydrostatics(hull);
+    EXPECT_DOUBLE_EQ(h.volume, p.hydrostatics[static_cast<std::size_t>(k)].volume);
+    const auto q = st::hydrostatic_quantities(h, p.reference_hydrostatics());
+    EXPECT_DOUBLE_EQ(q.at("displacement_ratio"), h.volume / p.hydrostatics[0].volume);
+  }
+  // The blend's control points are linear in T, so its volume lies between the parents'.
+  const auto mid = hullopt::nurbs::hydrostatics(st::modify_stage(p, c.design, {0.5, 0.0, 0.0}));
+  EXPECT_LT(std::min(p.hydrostatics[0].volume, p.hydrostatics[1].volume), mid.volume + 1e-12);
+  EXPECT_GT(std::max(p.hydrostatics[0].volume, p.hydrostatics[1].volume), mid.volume - 1e-12);
+
+  const fs::path dir = fs::temp_directory_path() / "hullopt_test_study_pipeline";
+  const st::Pipeline pipe(c, p);
+  const auto ok = pipe.evaluate({0.0, 0.0, 0.0}, dir / "a");
+  ASSERT_EQ(ok.status, "ok") << ok.reason;
+  ASSERT_EQ(ok.objectives.size(), 2u);
+  EXPECT_GT(ok.objectives[0], 0.0);  // an overshoot angle, degrees
+  EXPECT_DOUBLE_EQ(ok.objectives[1], p.hydrostatics[0].wetted_surface);
+  for (const char* f :
+       {"hull.igs", "hydrostatics.json", "zigzag.json", "zigzag.csv", "log.txt", "result.json"})
+    EXPECT_TRUE(fs::exists(dir / "a" / f)) << f;
+  // Design U breaks ∇/∇_ref >= 0.998 and stops at the gate, with its constraint value.
+  const auto u = pipe.evaluate({1.0, 0.0, 0.0}, dir / "b");
+  if (p.hydrostatics[1].volume / p.hydrostatics[0].volume < 0.998) {
+    EXPECT_EQ(u.status, "infeasible");
+    EXPECT_NE(u.reason.find("displacement_ratio"), std::string::npos) << u.reason;
+    ASSERT_EQ(u.constraints.size(), 1u);
+    EXPECT_GT(u.constraints[0], 0.0);
+    EXPECT_FALSE(fs::exists(dir / "b" / "zigzag.json"));
+  }
+  fs::remove_all(dir);
+}
+
+TEST(StudyPipeline, MissingStagesAreNamedSeamsNotNumbers) {
+  auto c = st::parse_study(two_parents(), kFile);
+  const st::Parents p = st::load_parents(c);
+  const auto hull = st::modify_stage(p, c.design, {0.5, 0.0, 0.0});
+  if (st::stage_unavailable("towed")) {
+    try {
+      (void)st::towed_stage(c, hull, hullopt::nurbs::hydrostatics(hull), fs::temp_directory_path());
+      FAIL() << "the towed stage returned without a solver";
+    } catch (const st::StageFailure& e) {
+      EXPECT_NE(std::string(e.what()).find("not available in this build"), std::string::npos)
+          << e.what();
+    }
+  }
+}

@@ -1,0 +1,232 @@
+// `hullopt study` end to end on a tiny, cheap study (objectives OSA and wetted surface, which need
+// no CFD): a run killed with SIGKILL and resumed reaches the uninterrupted run's result without
+// recomputing a finished evaluation; report, pick and export on the result.
+#include <fcntl.h>
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <array>
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <thread>
+
+#include "hullopt/optimizer/study_db.hpp"
+
+namespace fs = std::filesystem;
+using json = nlohmann::json;
+
+namespace {
+
+const std::string kBinary = std::string(HULLOPT_BINARY_DIR) + "/bin/hullopt";
+
+struct Result {
+  int code = 0;
+  std::string out, err;
+};
+
+Result run(const std::string& args) {
+  const fs::path err =
+      fs::temp_directory_path() / ("hullopt_study_cli_err_" + std::to_string(getpid()));
+  Result r;
+  FILE* pipe = popen((kBinary + " " + args + " 2>" + err.string()).c_str(), "r");
+  std::array<char, 4096> buf{};
+  while (fgets(buf.data(), buf.size(), pipe)) r.out += buf.data();
+  r.code = WEXITSTATUS(pclose(pipe));
+  std::ifstream in(err);
+  r.err.assign(std::istreambuf_iterator<char>(in), {});
+  fs::remove(err);
+  return r;
+}
+
+// The last line of a --json run is the summary.
+json summary_of(const std::string& out) {
+  const auto end = out.find_last_not_of('\n');
+  const auto start = out.rfind('\n', end);
+  return json::parse(out.substr(start == std::string::npos ? 0 : start + 1, end + 1));
+}
+
+std::string fmt_number(int n) {
+  char b[16];
+  std::snprintf(b, sizeof b, "%04d", n);
+  return b;
+}
+
+fs::path fresh(const std::string& name) {
+  const fs::path d = fs::temp_directory_path() / "hullopt_test_study_cli" / name;
+  fs::remove_all(d);
+  fs::create_directories(d);
+  return d;
+}
+
+std::string hull(const char* name) {
+  return std::string(HULLOPT_SOURCE_DIR) + "/examples/hulls/" + name;
+}
+
+fs::path write_study(const fs::path& dir, const std::string& output,
+                     const std::string& extra = "") {
+  const fs::path f = dir / (output + ".toml");
+  std::ofstream(f) << "[study]\nname = \"tiny\"\noutput = \"" << output << "\"\n"
+                   << "[[parents]]\nname = \"V\"\nfile = \"" << hull("tanker_v.igs") << "\"\n"
+                   << "[[parents]]\nname = \"U\"\nfile = \"" << hull("tanker_u.igs") << "\"\n"
+                   << "[design]\nT = [0.0, 1.0]\ndCp = 0.0\ndLp = 0.0\n"
+                   << "[objectives]\nminimize = [\"OSA\", \"wetted_surface\"]\n"
+                   << "[optimizer]\nalgorithm = \"moga\"\npop = 4\ngenerations = 4\nseed = 3\n"
+                   << extra;
+  return f;
+}
+
+// Each stored evaluation, by design vector: status and values.
+std::map<std::vector<double>, std::string> rows(const fs::path& db) {
+  std::map<std::vector<double>, std::string> m;
+  for (const auto& r : hullopt::opt::StudyDb(db.string()).evaluations())
+    m[r.e.x] = std::string(hullopt::opt::to_string(r.e.status)) +
+               hullopt::opt::vec_to_json(r.e.out.f) + hullopt::opt::vec_to_json(r.e.out.g);
+  return m;
+}
+
+}  // namespace
+
+TEST(StudyCli, KilledMidRunThenResumedGivesTheUninterruptedResult) {
+  const fs::path dir = fresh("kill");
+  const auto whole = run("study run " + write_study(dir, "whole").string() + " --json --workers 2");
+  ASSERT_EQ(whole.code, 0) << whole.err << whole.out;
+  const json a = summary_of(whole.out);
+  ASSERT_FALSE(a.at("pareto").empty());
+
+  // The same study, slowed down, killed once some evaluations are committed.
+  const fs::path cut_file = write_study(dir, "cut");
+  const pid_t pid = fork();
+  ASSERT_GE(pid, 0);
+  if (pid == 0) {
+    const std::string f = cut_file.string();
+    const int null = ::open("/dev/null", O_WRONLY);
+    dup2(null, 1);
+    dup2(null, 2);
+    execl(kBinary.c_str(), kBinary.c_str(), "study", "run", f.c_str(), "--workers", "2",
+          "--eval-delay-ms", "400", static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  const fs::path db = dir / "cut" / "study.sqlite";
+  long committed = 0;
+  for (int i = 0; i < 6000 && committed < 7; ++i) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    if (!fs::exists(db)) continue;
+    try {
+      committed = hullopt::opt::StudyDb(db.string()).count_evaluations();
+    } catch (const std::exception&) {
+      // being created
+    }
+  }
+  kill(pid, SIGKILL);
+  int status = 0;
+  waitpid(pid, &status, 0);
+  ASSERT_TRUE(WIFSIGNALED(status)) << "the run ended before it was killed";
+  committed = hullopt::opt::StudyDb(db.string()).count_evaluations();
+  const auto before = rows(db);
+
+  // Without --resume the folder is refused, naming the flag.
+  const auto refused = run("study run " + cut_file.string());
+  EXPECT_EQ(refused.code, 2);
+  EXPECT_NE(refused.err.find("--resume"), std::string::npos) << refused.err;
+
+  const auto resumed = run("study run " + cut_file.string() + " --resume --json --workers 1");
+  ASSERT_EQ(resumed.code, 0) << resumed.err;
+  const json b = summary_of(resumed.out);
+  EXPECT_EQ(a.at("pareto"), b.at("pareto"));  // design numbers, x and f
+  EXPECT_EQ(a.at("evaluations"), b.at("evaluations"));
+  EXPECT_EQ(a.at("stored_evaluations"), b.at("stored_evaluations"));
+  // Nothing finished was computed again: the resumed run computed only what was not committed.
+  EXPECT_EQ(b.at("computed").get<long>() + committed, a.at("computed").get<long>());
+  const auto after = rows(db);
+  for (const auto& [x, v] : before) EXPECT_EQ(after.at(x), v);
+  EXPECT_EQ(after, rows(dir / "whole" / "study.sqlite"));
+  // Every progress line before the summary is JSON too.
+  std::istringstream lines(resumed.out);
+  std::string line;
+  int events = 0;
+  while (std::getline(lines, line))
+    if (!line.empty()) {
+      const auto j = json::parse(line);
+      events += j.at("event") == "evaluation";
+    }
+  EXPECT_EQ(events, b.at("computed").get<int>());
+
+  // A changed study is not resumed into the old results.
+  const fs::path changed = write_study(dir, "cut", "mutation_rate = 0.1\n");
+  const auto differs = run("study run " + changed.string() + " --resume");
+  EXPECT_EQ(differs.code, 2);
+  EXPECT_NE(differs.err.find("[optimizer]"), std::string::npos) << differs.err;
+}
+
+TEST(StudyCli, ReportPickAndExport) {
+  const fs::path dir = fresh("results");
+  const auto r = run("study run " + write_study(dir, "s").string() + " --workers 2");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const fs::path out = dir / "s";
+
+  const auto rep = run("study report " + out.string());
+  ASSERT_EQ(rep.code, 0) << rep.err;
+  std::ifstream in(out / "report.html");
+  const std::string html((std::istreambuf_iterator<char>(in)), {});
+  EXPECT_NE(html.find("<svg"), std::string::npos);
+  EXPECT_NE(html.find("Pareto"), std::string::npos);
+  EXPECT_NE(html.find(">V<"), std::string::npos);      // parents marked
+  EXPECT_EQ(html.find("<script"), std::string::npos);  // self-contained: no scripts, no links out
+  EXPECT_EQ(html.find("src="), std::string::npos);
+  EXPECT_EQ(html.find("href="), std::string::npos);
+
+  const auto pick = run("study pick " + out.string() + " --json");
+  ASSERT_EQ(pick.code, 0) << pick.err;
+  const json p = json::parse(pick.out);
+  const int n = p.at("design").get<int>();
+  bool on_front = false;
+  for (const auto& m : p.at("pareto")) on_front = on_front || m.get<int>() == n;
+  EXPECT_TRUE(on_front);
+  const auto weighted = run("study pick " + out.string() + " --json --weights 0,1");
+  ASSERT_EQ(weighted.code, 0) << weighted.err;
+  // All weight on the wetted surface: the front's smallest S0.
+  const json w = json::parse(weighted.out);
+  double s_min = 1e300;
+  for (const auto& m : p.at("pareto")) {
+    std::ifstream f(out / "designs" / fmt_number(m.get<int>()) / "result.json");
+    s_min = std::min(s_min, json::parse(f).at("objectives")[1].get<double>());
+  }
+  EXPECT_DOUBLE_EQ(w.at("objectives")[1].get<double>(), s_min);
+  EXPECT_EQ(run("study pick " + out.string() + " --weights 1").code, 2);
+
+  // The exported IGES, read back through the hull importer, has the design's displacement.
+  const fs::path igs = dir / "picked.igs";
+  const auto ex = run("study export " + out.string() + " --design " + std::to_string(n) + " -o " +
+                      igs.string());
+  ASSERT_EQ(ex.code, 0) << ex.err;
+  const auto info = run("hull info " + igs.string() + " --json");
+  ASSERT_EQ(info.code, 0) << info.err;
+  std::ifstream hj(out / "designs" / fmt_number(n) / "hydrostatics.json");
+  const double v_design = json::parse(hj).at("volume").get<double>();
+  EXPECT_NEAR(json::parse(info.out).at("volume").get<double>(), v_design, 1e-6 * v_design);
+  EXPECT_EQ(run("study export " + out.string() + " --design 999 -o " + igs.string()).code, 2);
+}
+
+TEST(StudyCli, StudiesNeedingAStageThisBuildLacksAreRefusedUpFront) {
+  const fs::path dir = fresh("stage");
+  const fs::path f = dir / "dhp.toml";
+  std::ofstream(f) << "[[parents]]\nfile = \"" << hull("tanker_v.igs")
+                   << "\"\n[[parents]]\nfile = \"" << hull("tanker_u.igs")
+                   << "\"\n[design]\ndCp = 0.0\ndLp = 0.0\n";
+  const auto r = run("study run " + f.string());
+  if (r.code == 2) {
+    EXPECT_NE(r.err.find("not available in this build"), std::string::npos) << r.err;
+    EXPECT_FALSE(fs::exists(dir / "out-dhp" / "study.sqlite"));
+  }
+  const auto bad = run("study run " + write_study(dir, "bad", "workers = 0\n").string());
+  EXPECT_EQ(bad.code, 2);
+  EXPECT_NE(bad.err.find("optimizer.workers"), std::string::npos) << bad.err;
+  EXPECT_NE(bad.err.find("bad.toml:"), std::string::npos) << bad.err;
+}
