@@ -189,6 +189,43 @@ BodyForce hough_ordway_body_force(const PropellerGeometry& g, const DiskCells& d
   return out;
 }
 
+void attach_inflow_sampling(DiskCells& disk, const PropellerGeometry& g,
+                            std::span<const Eigen::Vector3d> centres,
+                            std::span<const double> volumes, double offset) {
+  disk.upstream.clear();
+  disk.downstream.clear();
+  if (!(offset > 0.0) || disk.cell.empty()) return;
+  const DiskFrame f = frame(g);
+  // Candidates: cells in the box around the disk that the two sampling planes can reach.
+  double hmax = 0.0;
+  for (std::size_t c : disk.cell) hmax = std::max(hmax, std::cbrt(volumes[c]));
+  const double reach_axial = offset + 2.0 * hmax, reach_radial = g.radius() + 2.0 * hmax;
+  std::vector<std::size_t> cand;
+  for (std::size_t c = 0; c < centres.size(); ++c) {
+    const Eigen::Vector3d d = centres[c] - f.centre;
+    const double a = d.dot(f.axis);
+    if (std::abs(a) <= reach_axial && (d - a * f.axis).norm() <= reach_radial) cand.push_back(c);
+  }
+  auto nearest = [&](const Eigen::Vector3d& p, std::size_t fallback, double limit) {
+    std::size_t best = fallback;
+    double bd = limit * limit;
+    for (std::size_t c : cand) {
+      const double d2 = (centres[c] - p).squaredNorm();
+      if (d2 < bd) {
+        bd = d2;
+        best = c;
+      }
+    }
+    return best;
+  };
+  for (std::size_t m = 0; m < disk.cell.size(); ++m) {
+    const std::size_t c = disk.cell[m];
+    const double limit = 2.0 * std::cbrt(volumes[c]) + 1e-12;
+    disk.upstream.push_back(nearest(centres[c] - offset * f.axis, c, limit));
+    disk.downstream.push_back(nearest(centres[c] + offset * f.axis, c, limit));
+  }
+}
+
 ForceMoment integrate(std::span<const Eigen::Vector3d> density,
                       std::span<const Eigen::Vector3d> centres, std::span<const double> volumes,
                       const Eigen::Vector3d& about) {

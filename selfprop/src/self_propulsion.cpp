@@ -44,7 +44,10 @@ EffectiveInflow effective_inflow(const PropellerGeometry& g, const DiskCells& di
   out.u_effective.resize(nd);
   const double q = rho * speed * speed;
   for (std::size_t m = 0; m < nd; ++m) {
-    const double ut = velocities[disk.cell[m]].dot(e);
+    const double ut =
+        disk.upstream.empty()
+            ? velocities[disk.cell[m]].dot(e)
+            : 0.5 * (velocities[disk.upstream[m]].dot(e) + velocities[disk.downstream[m]].dot(e));
     const double tau = load.axial(disk.radius[m]) * disk.thickness / q;  // τ/(ρU²)
     // A reversed or stalled cell (ut ≤ 0) gets no induced part rather than a singular one.
     const double up = ut > 1e-6 ? tau / (2.0 * ut) : 0.0;
@@ -97,7 +100,7 @@ SelfPropulsionResult run_self_propulsion(FlowModel& flow, const Propeller& prop,
   const double qs = 0.5 * rho * u0 * u0 * r.s0;
   const double to_nd = r.lpp / (rho * u0 * u0);
 
-  const DiskCells disk = find_disk_cells(
+  DiskCells disk = find_disk_cells(
       g, s.disk_thickness_ratio * d,
       CellSet{flow.cell_centres(), flow.cell_volumes(), flow.cell_half_extents()}, s.disk_samples);
   if (disk.cell.empty()) {
@@ -106,6 +109,9 @@ SelfPropulsionResult run_self_propulsion(FlowModel& flow, const Propeller& prop,
         "the propeller position against the grid",
         g.centre.x(), g.centre.y(), g.centre.z(), d));
   }
+
+  attach_inflow_sampling(disk, g, flow.cell_centres(), flow.cell_volumes(),
+                         s.inflow_sampling_offset * d);
 
   // Towed state.
   say("towed flow");
@@ -158,7 +164,7 @@ SelfPropulsionResult run_self_propulsion(FlowModel& flow, const Propeller& prop,
 
   double thrust_on_disk = 0.0;  // the thrust of the body force now in the flow
   BodyForce applied;
-  double n_prev = n, rt_prev = r.rt_tow;
+  double n_prev = n, rt_prev = r.rt_tow, va_prev = 0.0;
   EffectiveInflow inflow;
   std::array<double, 3> op{};
   for (int update = 1; update <= s.max_updates; ++update) {
@@ -187,8 +193,12 @@ SelfPropulsionResult run_self_propulsion(FlowModel& flow, const Propeller& prop,
                     update, n, op[0], op[1], r.rt_sp, residual));
     const bool force_ok = std::abs(residual) <= s.force_tolerance * op[1];
     const bool rate_ok = std::abs(n - n_prev) <= s.rate_tolerance * n;
-    const bool flow_ok = std::abs(r.rt_sp - rt_prev) <= s.force_tolerance * op[1];
+    // The flow has settled when neither the resistance nor the inflow still moves.
+    const double va = u0 * inflow.mean_effective;
+    const bool flow_ok = std::abs(r.rt_sp - rt_prev) <= s.force_tolerance * op[1] &&
+                         std::abs(va - va_prev) <= s.rate_tolerance * va;
     rt_prev = r.rt_sp;
+    va_prev = va;
     if (update >= s.min_updates && force_ok && rate_ok && flow_ok) {
       r.converged = true;
       break;

@@ -46,7 +46,20 @@ struct DiskCells {
   std::vector<Eigen::Vector3d> tangential_shape;  ///< cell mean of r*√(1−r*)/(r*(1−r_h')+r_h') e_θ
   double total_volume = 0.0;  ///< Σ disk_volume (π (R² − R_h²) Δ when resolved)
   double thickness = 0.0;     ///< Δ [m]
+  /// Optional: per disk cell, the cells nearest to the points ± offset along the shaft from the
+  /// cell (set by attach_inflow_sampling); the effective inflow then takes the mean of the two.
+  std::vector<std::size_t> upstream, downstream;
 };
+
+/// Finds, for each disk cell, the cells nearest to its centre moved ∓ offset [m] along the shaft.
+/// The mean of the two is the disk velocity of an actuator disk for any offset (the induced axial
+/// velocity is odd about the disk plus its disk value), and a linear axial variation of the
+/// nominal wake cancels; it keeps clear of the cells that carry the force, where a discrete solver
+/// may not resolve the pressure jump. A point with no cell within two cell sizes (inside the hull)
+/// falls back to the disk cell.
+void attach_inflow_sampling(DiskCells& disk, const PropellerGeometry& geometry,
+                            std::span<const Eigen::Vector3d> centres,
+                            std::span<const double> volumes, double offset);
 
 [[nodiscard]] DiskCells find_disk_cells(const PropellerGeometry& geometry, double thickness,
                                         const CellSet& cells, int samples = 4);

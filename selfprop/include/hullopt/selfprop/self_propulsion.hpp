@@ -33,6 +33,10 @@ struct Conditions {
 struct Settings {
   double disk_thickness_ratio = 0.1;  ///< Δ/D
   int disk_samples = 4;               ///< sub-samples per cell axis for the disk overlap
+  /// Total velocity at the disk = mean of the flow at ± this × D along the shaft; 0 (default):
+  /// the disk cells themselves. See attach_inflow_sampling and docs/selfprop.md for what each
+  /// gives on a coarse grid.
+  double inflow_sampling_offset = 0.0;
   int towed_iterations =
       3000;  ///< flow iterations for the towed state (stops early when converged)
   int iterations_per_update = 100;  ///< flow iterations between propeller updates
@@ -82,7 +86,9 @@ struct SelfPropulsionResult {
 /// actuator-disk momentum theory applied annulus by annulus to the body force itself: an annulus
 /// loaded with thrust per area τ(r) = f_x(r) Δ at total axial velocity u_t has u_p = τ/(2 ρ u_t)
 /// (far wake 2u_p, T = ρ u_t A 2u_p), with τ(r) the Hough–Ordway axial load at the cell's mean
-/// radius for the thrust on the disk. Velocities are u/U0; thrust [N], rho, speed U0.
+/// radius for the thrust on the disk. u_t is the disk cell's velocity, or, when the disk has
+/// sampling cells (attach_inflow_sampling), the mean of the velocities a little upstream and
+/// downstream. Velocities are u/U0; thrust [N], rho, speed U0.
 struct EffectiveInflow {
   std::vector<double> u_total, u_induced, u_effective;  ///< per disk cell, /U0
   double mean_total = 0, mean_effective = 0;            ///< disk means (volume weights)
