@@ -49,7 +49,8 @@ struct Domain {
         const auto [i0, j0] = bucket(std::min(e.a.x(), e.b.x()), std::min(e.a.y(), e.b.y()));
         const auto [i1, j1] = bucket(std::max(e.a.x(), e.b.x()), std::max(e.a.y(), e.b.y()));
         for (int bi = i0; bi <= i1; ++bi)
-          for (int bj = j0; bj <= j1; ++bj) buckets[static_cast<size_t>(bi * grid + bj)].push_back(e);
+          for (int bj = j0; bj <= j1; ++bj)
+            buckets[static_cast<size_t>(bi * grid + bj)].push_back(e);
       }
     }
   }
@@ -69,17 +70,21 @@ struct Domain {
         for (const Edge& e : buckets[static_cast<size_t>(bi * grid + bj)]) {
           const Point2& a = e.a;
           const Point2& b = e.b;
-          if (std::max(a.x(), b.x()) < u0 || std::min(a.x(), b.x()) > u1 || std::max(a.y(), b.y()) < v0 ||
-              std::min(a.y(), b.y()) > v1)
+          if (std::max(a.x(), b.x()) < u0 || std::min(a.x(), b.x()) > u1 ||
+              std::max(a.y(), b.y()) < v0 || std::min(a.y(), b.y()) > v1)
             continue;
-          const auto in_cell = [&](const Point2& q) { return q.x() >= u0 && q.x() <= u1 && q.y() >= v0 && q.y() <= v1; };
+          const auto in_cell = [&](const Point2& q) {
+            return q.x() >= u0 && q.x() <= u1 && q.y() >= v0 && q.y() <= v1;
+          };
           if (in_cell(a) || in_cell(b)) return true;
           const auto crosses = [&](const Point2& c, const Point2& d) {
-            const double o1 = orient(a, b, c), o2 = orient(a, b, d), o3 = orient(c, d, a), o4 = orient(c, d, b);
+            const double o1 = orient(a, b, c), o2 = orient(a, b, d), o3 = orient(c, d, a),
+                         o4 = orient(c, d, b);
             return ((o1 > 0) != (o2 > 0)) && ((o3 > 0) != (o4 > 0));
           };
           const Point2 c00(u0, v0), c10(u1, v0), c11(u1, v1), c01(u0, v1);
-          if (crosses(c00, c10) || crosses(c10, c11) || crosses(c11, c01) || crosses(c01, c00)) return true;
+          if (crosses(c00, c10) || crosses(c10, c11) || crosses(c11, c01) || crosses(c01, c00))
+            return true;
         }
     return false;
   }
@@ -88,7 +93,8 @@ struct Domain {
 // Clips a closed polygon to the rectangle [u0,u1] x [v0,v1] (Sutherland–Hodgman: the window is
 // convex, so the result is exact, up to zero-width bridges along the window that cancel in the
 // boundary integrals below).
-std::vector<Point2> clip(const std::vector<Point2>& poly, double u0, double u1, double v0, double v1) {
+std::vector<Point2> clip(const std::vector<Point2>& poly, double u0, double u1, double v0,
+                         double v1) {
   std::vector<Point2> out = poly, in;
   const auto pass = [&](auto inside, auto cut) {
     in.swap(out);
@@ -144,12 +150,16 @@ void add_point(const SurfaceDerivatives& d, double w, HullIntegrals& o) {
 bool integrate_waterline_cut(const Domain& dom, double u0, double u1, double v0, double v1,
                              const HydrostaticsOptions& opt, int bin, HullIntegrals* out) {
   const Surface& s = dom.s;
-  const double dz_u = std::abs(point(s, u1, 0.5 * (v0 + v1)).z() - point(s, u0, 0.5 * (v0 + v1)).z());
-  const double dz_v = std::abs(point(s, 0.5 * (u0 + u1), v1).z() - point(s, 0.5 * (u0 + u1), v0).z());
+  const double dz_u =
+      std::abs(point(s, u1, 0.5 * (v0 + v1)).z() - point(s, u0, 0.5 * (v0 + v1)).z());
+  const double dz_v =
+      std::abs(point(s, 0.5 * (u0 + u1), v1).z() - point(s, 0.5 * (u0 + u1), v0).z());
   const bool inner_v = dz_v >= dz_u;
   const double o0 = inner_v ? u0 : v0, o1 = inner_v ? u1 : v1;
   const double i0 = inner_v ? v0 : u0, i1 = inner_v ? v1 : u1;
-  const auto at = [&](double outer, double inner) { return inner_v ? point(s, outer, inner) : point(s, inner, outer); };
+  const auto at = [&](double outer, double inner) {
+    return inner_v ? point(s, outer, inner) : point(s, inner, outer);
+  };
   const GaussRule& g = gauss_legendre(opt.gauss_points);
   const double ho = 0.5 * (o1 - o0);
   struct Line {
@@ -210,10 +220,15 @@ void accumulate_untrimmed(const Domain& dom, double u0, double u1, double v0, do
   // Classify the cell by a 3 x 3 sample; uniform cells are integrated whole.
   int first = -2, first_dry = -2;
   bool uniform = true, uniform_ignoring_waterline = true;
+  // A cell edge lying on x_split (a patch edge at midship) belongs to the cell's side of it:
+  // otherwise round-off there would bisect the cell to the last level for nothing.
+  const double split_eps = 1e-12 * (1.0 + std::abs(dom.x_split));
+  const double centre_x = point(dom.s, 0.5 * (u0 + u1), 0.5 * (v0 + v1)).x();
   for (int a = 0; a <= 2; ++a)
     for (int b = 0; b <= 2; ++b) {
       const double u = u0 + (u1 - u0) * a / 2.0, v = v0 + (v1 - v0) * b / 2.0;
       Point3 p = point(dom.s, u, v);
+      if (std::abs(p.x() - dom.x_split) <= split_eps) p.x() = centre_x;
       const int k = dom.bin(u, v, p);
       p.z() = std::min(p.z(), 0.0);
       const int k_dry = dom.bin(u, v, p);
@@ -270,7 +285,9 @@ void integrate_trimmed_cell(const Domain& dom, double u0, double u1, double v0, 
       const double dv = b.y() - a.y();
       if (dv == 0.0) continue;
       // F varies on the scale of the cell: a short edge of the flattened trim needs few nodes.
-      const int nt = std::clamp(static_cast<int>(std::ceil(opt.gauss_points * (b - a).norm() / cell)), 2, opt.gauss_points);
+      const int nt =
+          std::clamp(static_cast<int>(std::ceil(opt.gauss_points * (b - a).norm() / cell)), 2,
+                     opt.gauss_points);
       const GaussRule& gt = gauss_legendre(nt);
       for (size_t k = 0; k < gt.nodes.size(); ++k) {
         const double t = 0.5 * (1.0 + gt.nodes[k]);
@@ -324,7 +341,9 @@ double max_half_breadth(const HullSurface& hull) {
     const Surface& s = patch.surface;
     const auto trims = trim_polygons(patch);
     const auto value = [&](double u, double v) {
-      if (u < s.u_min() || u > s.u_max() || v < s.v_min() || v > s.v_max() || !inside_trim(trims, {u, v})) return -1.0;
+      if (u < s.u_min() || u > s.u_max() || v < s.v_min() || v > s.v_max() ||
+          !inside_trim(trims, {u, v}))
+        return -1.0;
       const Point3 p = point(s, u, v);
       return p.z() <= 0.0 ? std::abs(p.y()) : -1.0;
     };
@@ -332,7 +351,8 @@ double max_half_breadth(const HullSurface& hull) {
     double bu = 0, bv = 0, bval = -1.0;
     for (int a = 0; a <= n; ++a)
       for (int b = 0; b <= n; ++b) {
-        const double u = s.u_min() + (s.u_max() - s.u_min()) * a / n, v = s.v_min() + (s.v_max() - s.v_min()) * b / n;
+        const double u = s.u_min() + (s.u_max() - s.u_min()) * a / n,
+                     v = s.v_min() + (s.v_max() - s.v_min()) * b / n;
         const double f = value(u, v);
         if (f > bval) {
           bval = f;
@@ -364,8 +384,8 @@ double max_half_breadth(const HullSurface& hull) {
 }
 
 // Integrals forward of (out[0]) and aft of (out[1]) x_split in one pass.
-std::array<HullIntegrals, 2> integrate_split(const HullSurface& hull, double x_from, double x_to, double x_split,
-                                             const HydrostaticsOptions& opt) {
+std::array<HullIntegrals, 2> integrate_split(const HullSurface& hull, double x_from, double x_to,
+                                             double x_split, const HydrostaticsOptions& opt) {
   std::array<HullIntegrals, 2> total;
   for (const Patch& patch : hull.patches) {
     const Surface& s = patch.surface;
@@ -374,10 +394,13 @@ std::array<HullIntegrals, 2> integrate_split(const HullSurface& hull, double x_f
     dom.index_trims();
     const auto count_spans = [](const std::vector<double>& k, int degree) {
       int n = 0;
-      for (size_t i = static_cast<size_t>(degree); i + 1 < k.size() - static_cast<size_t>(degree); ++i) n += k[i + 1] > k[i];
+      for (size_t i = static_cast<size_t>(degree); i + 1 < k.size() - static_cast<size_t>(degree);
+           ++i)
+        n += k[i + 1] > k[i];
       return n;
     };
-    const int spans_u = count_spans(s.knots_u, s.degree_u), spans_v = count_spans(s.knots_v, s.degree_v);
+    const int spans_u = count_spans(s.knots_u, s.degree_u),
+              spans_v = count_spans(s.knots_v, s.degree_v);
     const auto pu = static_cast<size_t>(s.degree_u), pv = static_cast<size_t>(s.degree_v);
     for (size_t i = pu; i + 1 < s.knots_u.size() - pu; ++i) {
       if (s.knots_u[i + 1] <= s.knots_u[i]) continue;
@@ -388,16 +411,18 @@ std::array<HullIntegrals, 2> integrate_split(const HullSurface& hull, double x_f
         const int nu = spans_u < 8 ? 2 : 1, nv = spans_v < 8 ? 2 : 1;
         for (int a = 0; a < nu; ++a)
           for (int b = 0; b < nv; ++b) {
-            const double du = (s.knots_u[i + 1] - s.knots_u[i]) / nu, dv = (s.knots_v[j + 1] - s.knots_v[j]) / nv;
-            accumulate(dom, s.knots_u[i] + a * du, s.knots_u[i] + (a + 1) * du, s.knots_v[j] + b * dv,
-                       s.knots_v[j] + (b + 1) * dv, 0, opt, total.data());
+            const double du = (s.knots_u[i + 1] - s.knots_u[i]) / nu,
+                         dv = (s.knots_v[j + 1] - s.knots_v[j]) / nv;
+            accumulate(dom, s.knots_u[i] + a * du, s.knots_u[i] + (a + 1) * du,
+                       s.knots_v[j] + b * dv, s.knots_v[j] + (b + 1) * dv, 0, opt, total.data());
           }
       }
     }
   }
   if (hull.half_body)
     for (HullIntegrals& t : total)
-      for (double* v : {&t.area, &t.volume, &t.moment_x, &t.moment_z, &t.waterplane, &t.waterplane_moment_x})
+      for (double* v :
+           {&t.area, &t.volume, &t.moment_x, &t.moment_z, &t.waterplane, &t.waterplane_moment_x})
         *v *= 2.0;
   return total;
 }
@@ -416,7 +441,8 @@ HullIntegrals sum(const HullIntegrals& a, const HullIntegrals& b) {
 
 }  // namespace
 
-HullIntegrals integrate(const HullSurface& hull, double x_from, double x_to, const HydrostaticsOptions& opt) {
+HullIntegrals integrate(const HullSurface& hull, double x_from, double x_to,
+                        const HydrostaticsOptions& opt) {
   const auto halves = integrate_split(hull, x_from, x_to, x_to, opt);
   return sum(halves[0], halves[1]);
 }
@@ -424,20 +450,24 @@ HullIntegrals integrate(const HullSurface& hull, double x_from, double x_to, con
 std::vector<std::vector<Point3>> section_curves(const HullSurface& hull, double x, int resolution) {
   std::vector<std::vector<Point3>> out;
   for (const Patch& p : hull.patches)
-    for (auto& pl : plane_section(p, {{x, 0, 0}, {1, 0, 0}}, resolution)) out.push_back(std::move(pl.points));
+    for (auto& pl : plane_section(p, {{x, 0, 0}, {1, 0, 0}}, resolution))
+      out.push_back(std::move(pl.points));
   return out;
 }
 
-std::vector<std::vector<Point3>> waterline_curves(const HullSurface& hull, double z, int resolution) {
+std::vector<std::vector<Point3>> waterline_curves(const HullSurface& hull, double z,
+                                                  int resolution) {
   std::vector<std::vector<Point3>> out;
   for (const Patch& p : hull.patches)
-    for (auto& pl : plane_section(p, {{0, 0, z}, {0, 0, 1}}, resolution)) out.push_back(std::move(pl.points));
+    for (auto& pl : plane_section(p, {{0, 0, z}, {0, 0, 1}}, resolution))
+      out.push_back(std::move(pl.points));
   return out;
 }
 
 namespace {
 
-double sectional_area_with(const HullSurface& hull, const std::vector<std::vector<TrimPolygon>>& trims, double x,
+double sectional_area_with(const HullSurface& hull,
+                           const std::vector<std::vector<TrimPolygon>>& trims, double x,
                            int resolution, double chord_tolerance);
 
 }  // namespace
@@ -450,33 +480,176 @@ double sectional_area(const HullSurface& hull, double x, int resolution, double 
 
 namespace {
 
-double sectional_area_with(const HullSurface& hull, const std::vector<std::vector<TrimPolygon>>& trims, double x,
+// The point of the section x = const between two section points: the parameter midpoint moved
+// onto the plane by Newton along the gradient of x in (u, v).
+Point3 section_midpoint(const Surface& s, double x, const Point2& a, const Point2& b) {
+  Point2 uv = 0.5 * (a + b);
+  Point3 p = point(s, uv.x(), uv.y());
+  for (int it = 0; it < 8; ++it) {
+    const SurfaceDerivatives d = derivatives(s, uv.x(), uv.y(), 1);
+    p = d.s;
+    const double r = x - p.x();
+    const Point2 g(d.su.x(), d.sv.x());
+    if (std::abs(r) < 1e-14 * (1.0 + std::abs(x)) || g.squaredNorm() == 0.0) break;
+    uv += r * g / g.squaredNorm();
+    uv.x() = std::clamp(uv.x(), s.u_min(), s.u_max());
+    uv.y() = std::clamp(uv.y(), s.v_min(), s.v_max());
+  }
+  return p;
+}
+
+// ∫ y dz along the parabola through a, m, b in the (y, z) plane (m at chord-length parameter
+// τ), over t in [0, t_end] — exact for the parabola by 2-point Gauss (y z' is cubic in t).
+double parabola_y_dz(const Point3& a, const Point3& m, const Point3& b, double t_end) {
+  const double ta = (m - a).norm(), tb = (b - m).norm();
+  const double tau = ta + tb > 0 ? ta / (ta + tb) : 0.5;
+  if (!(tau > 1e-6 && tau < 1.0 - 1e-6))  // degenerate: the chord
+    return (b.z() - a.z()) * (a.y() * t_end + 0.5 * (b.y() - a.y()) * t_end * t_end);
+  // Lagrange basis on nodes 0, τ, 1 and its derivative.
+  const auto value = [&](double t, double fa, double fm, double fb) {
+    return fa * (t - tau) * (t - 1.0) / tau + fm * t * (t - 1.0) / (tau * (tau - 1.0)) +
+           fb * t * (t - tau) / (1.0 - tau);
+  };
+  const auto slope = [&](double t, double fa, double fm, double fb) {
+    return fa * (2.0 * t - tau - 1.0) / tau + fm * (2.0 * t - 1.0) / (tau * (tau - 1.0)) +
+           fb * (2.0 * t - tau) / (1.0 - tau);
+  };
+  double sum = 0.0;
+  for (const double g : {-1.0 / std::sqrt(3.0), 1.0 / std::sqrt(3.0)}) {
+    const double t = 0.5 * t_end * (1.0 + g);
+    sum += 0.5 * t_end * value(t, a.y(), m.y(), b.y()) * slope(t, a.z(), m.z(), b.z());
+  }
+  return sum;
+}
+
+// Parameter in [0, 1] where the parabola's z crosses 0 (a and b on opposite sides).
+double parabola_root(const Point3& a, const Point3& m, const Point3& b) {
+  const double ta = (m - a).norm(), tb = (b - m).norm();
+  const double tau = ta + tb > 0 ? ta / (ta + tb) : 0.5;
+  const auto z = [&](double t) {
+    return a.z() * (t - tau) * (t - 1.0) / tau + m.z() * t * (t - 1.0) / (tau * (tau - 1.0)) +
+           b.z() * t * (t - tau) / (1.0 - tau);
+  };
+  double lo = 0.0, hi = 1.0;
+  const bool up = b.z() > a.z();
+  for (int it = 0; it < 60; ++it) {
+    const double mid = 0.5 * (lo + hi);
+    ((z(mid) > 0) == up ? hi : lo) = mid;
+  }
+  return 0.5 * (lo + hi);
+}
+
+double sectional_area_with(const HullSurface& hull,
+                           const std::vector<std::vector<TrimPolygon>>& trims, double x,
                            int resolution, double chord_tolerance) {
   // Green's theorem in the section plane: A = ∮ y n_y ds over the outward-oriented contour; the
   // centreplane (y = 0) and the waterline (n_y = 0) add nothing, so the hull contour suffices.
+  // Each chord of the section polygon is replaced by the parabola through its ends and the
+  // section point between them (O(h^4) instead of the chord's O(h^2)), so a coarse polygon is
+  // accurate.
   double area = 0.0;
-  for (size_t pi = 0; pi < hull.patches.size(); ++pi)
-    for (const SectionPolyline& pl :
-         plane_section(hull.patches[pi], {{x, 0, 0}, {1, 0, 0}}, resolution, chord_tolerance, &trims[pi]))
+  for (size_t pi = 0; pi < hull.patches.size(); ++pi) {
+    const Surface& s = hull.patches[pi].surface;
+    for (const SectionPolyline& pl : plane_section(hull.patches[pi], {{x, 0, 0}, {1, 0, 0}},
+                                                   resolution, chord_tolerance, &trims[pi]))
       for (size_t k = 1; k < pl.points.size(); ++k) {
-        Point3 a = pl.points[k - 1], b = pl.points[k];
+        const Point3& a = pl.points[k - 1];
+        const Point3& b = pl.points[k];
         if (a.z() > 0 && b.z() > 0) continue;
-        if (a.z() > 0 || b.z() > 0) {  // clip at the waterline
-          const double t = a.z() / (a.z() - b.z());
-          const Point3 c = a + t * (b - a);
-          (a.z() > 0 ? a : b) = c;
-        }
-        const double dy = b.y() - a.y(), dz = b.z() - a.z();
+        const Point3 m = section_midpoint(s, x, pl.uv[k - 1], pl.uv[k]);
         // In-plane normal of the segment, oriented like the surface normal.
-        Point3 m(0.0, dz, -dy);
+        const double dy = b.y() - a.y(), dz = b.z() - a.z();
         const Point3 n = pl.normals[k - 1] + pl.normals[k];
-        if (m.dot(n) < 0) m = -m;
-        area += 0.5 * (a.y() + b.y()) * m.y();
+        const double orient = Point3(0.0, dz, -dy).dot(n) < 0 ? -1.0 : 1.0;
+        double piece = 0.0;
+        if (a.z() <= 0 && b.z() <= 0) {
+          piece = parabola_y_dz(a, m, b, 1.0);
+        } else if (a.z() <= 0) {  // clip at the waterline on the parabola
+          piece = parabola_y_dz(a, m, b, parabola_root(a, m, b));
+        } else {
+          piece = -parabola_y_dz(b, m, a, parabola_root(b, m, a));
+        }
+        area += orient * piece;
       }
+  }
   return hull.half_body ? 2.0 * area : area;
 }
 
+// x where A(x)/A_M falls to 1 - tolerance going from midship towards `outer` (an end of the hull).
+double pmb_edge(const HullSurface& hull, const std::vector<std::vector<TrimPolygon>>& trims,
+                double midship_area, double outer, double tolerance) {
+  // Parallel middle body: where A(x)/A_M falls to 1 - tol, marching out from midship on coarse
+  // sections (1e-7 relative is plenty to tell which side of the threshold a station lies), then
+  // Illinois regula falsi on finer ones: A(x) is smooth there.
+  const double mid = 0.5 * hull.lpp;
+  const double target = 1.0 - tolerance;
+  const auto excess = [&](double x, double chord) {
+    return sectional_area_with(hull, trims, x, 4, chord) / midship_area - target;
+  };
+  double a = mid, b = outer, fa = excess(mid, 1e-5), fb = 0.0;
+  if (fa < 0.0) return mid;
+  bool found = false;
+  // March first so the root search does not jump over a dip in A(x).
+  constexpr int steps = 12;
+  for (int k = 1; k <= steps; ++k) {
+    const double x = mid + (outer - mid) * k / steps;
+    const double f = excess(x, 1e-3);
+    if (f < 0.0) {
+      b = x;
+      fb = f;
+      found = true;
+      break;
+    }
+    a = x;
+    fa = f;
+  }
+  if (!found) return outer;
+  fa = excess(a, 1e-6);
+  fb = excess(b, 1e-6);
+  // The coarse march may misjudge a station next to the threshold: move the bracket.
+  const double step = (outer - mid) / steps;
+  while (fa < 0.0 && std::abs(a - mid) > 0.5 * std::abs(step)) {
+    b = a;
+    fb = fa;
+    a -= step;
+    fa = excess(a, 1e-6);
+  }
+  while (fb >= 0.0 && std::abs(outer - b) > 0.5 * std::abs(step)) {
+    a = b;
+    fa = fb;
+    b += step;
+    fb = excess(b, 1e-6);
+  }
+  if (fa < 0.0 || fb >= 0.0) return fa < 0.0 ? mid : outer;
+  int side = 0;
+  const double stop = 1e-7 * mid;
+  for (int it = 0; it < 40 && std::abs(b - a) > stop; ++it) {
+    const double m = (a * fb - b * fa) / (fb - fa);
+    const double fm = excess(m, 1e-6);
+    if (fm >= 0.0) {
+      a = m;
+      fa = fm;
+      if (side == 1) fb *= 0.5;
+      side = 1;
+    } else {
+      b = m;
+      fb = fm;
+      if (side == -1) fa *= 0.5;
+      side = -1;
+    }
+    if (std::abs(fm) < 1e-9) return m;
+  }
+  return 0.5 * (a + b);
+}
+
 }  // namespace
+
+double parallel_middle_body_end(const HullSurface& hull, double midship_area, bool aft,
+                                double tolerance) {
+  std::vector<std::vector<TrimPolygon>> trims;
+  for (const Patch& p : hull.patches) trims.push_back(trim_polygons(p));
+  return pmb_edge(hull, trims, midship_area, aft ? hull.lpp : 0.0, tolerance);
+}
 
 Hydrostatics hydrostatics(const HullSurface& hull, const HydrostaticsOptions& opt) {
   std::vector<std::vector<TrimPolygon>> trims;
@@ -498,7 +671,8 @@ Hydrostatics hydrostatics(const HullSurface& hull, const HydrostaticsOptions& op
   h.beam = 2.0 * max_half_breadth(hull);  // symmetric hull: beam = twice the starboard half-breadth
   h.waterplane_area = all.waterplane;
   h.lcf = all.waterplane_moment_x / all.waterplane;
-  h.midship_area = sectional_area_with(hull, trims, mid, opt.section_resolution, 1e-9);
+  // Parabolic arcs between section points: 1e-6 chords give A_M to about 1e-11 relative.
+  h.midship_area = sectional_area_with(hull, trims, mid, 4, 1e-6);
   const double T = hull.draft, B = h.beam;
   h.cb = h.volume / (L * B * T);
   h.cm = h.midship_area / (B * T);
@@ -508,32 +682,8 @@ Hydrostatics hydrostatics(const HullSurface& hull, const HydrostaticsOptions& op
   h.cp_fwd = fwd.volume / (h.midship_area * mid);
   h.cwp_aft = aft.waterplane / (mid * B);
   h.cwp_fwd = fwd.waterplane / (mid * B);
-  // Parallel middle body: bisection on A(x)/A_M = 1 - tol from midship outwards.
-  const auto full = [&](double x) {
-    // A coarser chord tolerance suffices to compare against 1 - pmb_tolerance.
-    return sectional_area_with(hull, trims, x, opt.section_resolution, 1e-6) >=
-           (1.0 - opt.pmb_tolerance) * h.midship_area;
-  };
-  const auto edge = [&](double outer) {
-    if (!full(mid)) return mid;
-    double a = mid, b = outer;
-    // March first so a bisection does not jump over a dip in A(x).
-    for (int k = 1; k <= 20; ++k) {
-      const double x = mid + (outer - mid) * k / 20.0;
-      if (!full(x)) {
-        b = x;
-        break;
-      }
-      a = x;
-    }
-    for (int it = 0; it < 16; ++it) {  // to 1e-6 of the half length
-      const double m = 0.5 * (a + b);
-      (full(m) ? a : b) = m;
-    }
-    return 0.5 * (a + b);
-  };
-  h.pmb_x_fwd = edge(0.0);
-  h.pmb_x_aft = edge(L);
+  h.pmb_x_fwd = pmb_edge(hull, trims, h.midship_area, 0.0, opt.pmb_tolerance);
+  h.pmb_x_aft = pmb_edge(hull, trims, h.midship_area, L, opt.pmb_tolerance);
   h.pmb_fraction_fwd = (mid - h.pmb_x_fwd) / mid;
   h.pmb_fraction_aft = (h.pmb_x_aft - mid) / mid;
   return h;

@@ -27,13 +27,13 @@ const char* half_name(HalfBody half) {
 // Lowest z of the wetted hull (inside the trims) in x bins over one half body: the keel line.
 // The end profile begins where the keel rises from the baseline.
 double profile_start(const HullSurface& hull, HalfBody half, double lp) {
-  constexpr int bins = 240;
+  constexpr int bins = 120;
   const double mid = 0.5 * hull.lpp;
   std::vector<double> low(bins + 1, std::numeric_limits<double>::infinity());
   for (const Patch& patch : hull.patches) {
     const Surface& s = patch.surface;
     const auto trims = trim_polygons(patch, 1e-4);
-    constexpr int nu = 720, nv = 48;  // dense along the length: every bin sees the keel
+    constexpr int nu = 240, nv = 24;  // dense along the length: every bin sees the keel
     for (int a = 0; a <= nu; ++a)
       for (int b = 0; b <= nv; ++b) {
         const double u = s.u_min() + (s.u_max() - s.u_min()) * a / nu,
@@ -56,12 +56,13 @@ double profile_start(const HullSurface& hull, HalfBody half, double lp) {
   return 1.0;
 }
 
-// Largest ξ_e that leaves every control point of the perpendicular's section unmoved: a knot-span
-// cell can meet the plane x = x_pp only if its poles straddle it (convex hull), and poles at
-// ξ >= ξ_e do not move.
-double perpendicular_limit(const HullSurface& hull, HalfBody half) {
-  const double mid = 0.5 * hull.lpp, x_pp = half == HalfBody::aft ? hull.lpp : 0.0;
-  double limit = 1.2;
+// Largest ξ_e that leaves the hull at ξ >= xi_fixed (here the perpendicular's section) exactly
+// as it is: a knot-span cell can reach ξ >= xi_fixed only if one of its poles
+// does (convex hull), and poles at ξ >= ξ_e do not move, so every pole of such a cell must lie
+// at or beyond ξ_e.
+double fixed_region_limit(const HullSurface& hull, HalfBody half, double xi_fixed) {
+  const double mid = 0.5 * hull.lpp;
+  double limit = xi_fixed;
   for (const Patch& patch : hull.patches) {
     const Surface& s = patch.surface;
     for (int i = 0; i + s.degree_u < s.count_u; ++i)
@@ -69,12 +70,11 @@ double perpendicular_limit(const HullSurface& hull, HalfBody half) {
         double lo = std::numeric_limits<double>::infinity(), hi = -lo;
         for (int a = 0; a <= s.degree_u; ++a)
           for (int b = 0; b <= s.degree_v; ++b) {
-            const double x = s.pole(i + a, j + b).x();
-            lo = std::min(lo, x);
-            hi = std::max(hi, x);
+            const double xi = xi_of(half, mid, s.pole(i + a, j + b).x());
+            lo = std::min(lo, xi);
+            hi = std::max(hi, xi);
           }
-        if (lo <= x_pp && hi >= x_pp)
-          limit = std::min(limit, std::min(xi_of(half, mid, lo), xi_of(half, mid, hi)));
+        if (hi >= xi_fixed) limit = std::min(limit, lo);
       }
   }
   return limit;
@@ -100,23 +100,58 @@ double ShiftPlan::delta(double xi) const {
   return w * (dlp + beta * (xi - lp));
 }
 
+namespace {
+
+ShiftPlan plan_on(const HullSurface& hull, const AreaCurve& base, double dcp, double dlp,
+                  const ShiftOptions& options);
+
+}  // namespace
+
+AreaCurve measure_area_curve(const HullSurface& hull, HalfBody half, double pmb_tolerance) {
+  AreaCurve c;
+  c.half = half;
+  const double mid = 0.5 * hull.lpp;
+  constexpr double inf = std::numeric_limits<double>::infinity();
+  c.midship_area = sectional_area(hull, mid, 4, 1e-6);
+  const bool aft = half == HalfBody::aft;
+  const HullIntegrals in = aft ? integrate(hull, mid, inf) : integrate(hull, -inf, mid);
+  c.cp = in.volume / (c.midship_area * mid);
+  c.lp = std::abs(parallel_middle_body_end(hull, c.midship_area, aft, pmb_tolerance) - mid) / mid;
+  return c;
+}
+
 ShiftPlan plan_shift(const HullSurface& hull, HalfBody half, double dcp, double dlp,
                      const ShiftOptions& options) {
-  return plan_shift(hull, hydrostatics(hull), half, dcp, dlp, options);
+  if (dcp == 0.0 && dlp == 0.0) {
+    ShiftPlan plan;
+    plan.curve.half = half;
+    return plan;
+  }
+  return plan_on(hull, measure_area_curve(hull, half), dcp, dlp, options);
 }
 
 ShiftPlan plan_shift(const HullSurface& hull, const Hydrostatics& h, HalfBody half, double dcp,
                      double dlp, const ShiftOptions& options) {
+  AreaCurve c;
+  c.half = half;
+  c.cp = half == HalfBody::aft ? h.cp_aft : h.cp_fwd;
+  c.lp = half == HalfBody::aft ? h.pmb_fraction_aft : h.pmb_fraction_fwd;
+  c.midship_area = h.midship_area;
+  return plan_on(hull, c, dcp, dlp, options);
+}
+
+namespace {
+
+ShiftPlan plan_on(const HullSurface& hull, const AreaCurve& base, double dcp, double dlp,
+                  const ShiftOptions& options) {
+  const HalfBody half = base.half;
   if (!std::isfinite(dcp) || !std::isfinite(dlp))
     throw ModifyError("section shift: " + design_text(dcp, dlp) + " is not a number");
   ShiftPlan plan;
   plan.dcp = dcp;
   plan.dlp = dlp;
+  plan.curve = base;
   AreaCurve& c = plan.curve;
-  c.half = half;
-  c.cp = half == HalfBody::aft ? h.cp_aft : h.cp_fwd;
-  c.lp = half == HalfBody::aft ? h.pmb_fraction_aft : h.pmb_fraction_fwd;
-  c.midship_area = h.midship_area;
   if (dcp == 0.0 && dlp == 0.0) return plan;  // nothing moves; no area curve needed
   if (dlp != 0.0 && c.lp <= 1e-6)
     throw ModifyError(fmt::format(
@@ -124,7 +159,7 @@ ShiftPlan plan_shift(const HullSurface& hull, const Hydrostatics& h, HalfBody ha
         "has none (Lp = 0); use ΔLp = 0",
         half_name(half), design_text(dcp, dlp)));
   c.end = std::isnan(options.end)
-              ? std::min(profile_start(hull, half, c.lp), perpendicular_limit(hull, half))
+              ? std::min(profile_start(hull, half, c.lp), fixed_region_limit(hull, half, 1.0))
               : options.end;
   if (!(c.end > c.lp + 1e-3 && c.end <= 1.2))
     throw ModifyError(fmt::format(
@@ -133,7 +168,7 @@ ShiftPlan plan_shift(const HullSurface& hull, const Hydrostatics& h, HalfBody ha
         half_name(half), c.lp, c.end));
   const double mid = 0.5 * hull.lpp, lp = c.lp, e = c.end;
   const auto y = [&](double xi) {
-    return sectional_area(hull, x_of(half, mid, xi), 12, 1e-7) / h.midship_area;
+    return sectional_area(hull, x_of(half, mid, xi), 4, 1e-5) / c.midship_area;
   };
   c.y_lp = lp > 0.0 ? y(lp) : 1.0;
   // ΔCp = ∫ δ (−y') dξ = δ(Lp) y(Lp) + ∫ δ' y dξ over [Lp, ξ_e] (δ(ξ_e) = 0); δ is linear in β.
@@ -161,6 +196,8 @@ ShiftPlan plan_shift(const HullSurface& hull, const Hydrostatics& h, HalfBody ha
   }
   return plan;
 }
+
+}  // namespace
 
 HullSurface apply_shift(const HullSurface& hull, const ShiftPlan& plan) {
   if (plan.dcp == 0.0 && plan.dlp == 0.0) return hull;
@@ -294,7 +331,9 @@ DesignEvaluation evaluate_design(const Parents& parents, const Design& design,
     }
     order = plan.min_slope;
     if (!(order > 0.0)) {
-      out.rejected = rejection(design, limits, "sections would cross");
+      out.rejected = rejection(
+          design, limits,
+          fmt::format("sections would cross (the map ξ → ξ + δξ has slope {:.4g} <= 0)", order));
       out.constraints.section_order = order;
       return out;
     }

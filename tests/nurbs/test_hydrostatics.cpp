@@ -83,7 +83,8 @@ TEST(Hydrostatics, WaterlineCutConvergesWithDepth) {
     HydrostaticsOptions opt;
     opt.max_depth = depth;
     const double err = std::abs(hydrostatics(h, opt).volume / (4.0 / 9.0 * 2.0 * 0.2 * 0.125) - 1.0);
-    EXPECT_LT(err, previous) << "depth " << depth;
+    // Converges with depth, or is exact to round-off already (the exact waterline cut).
+    EXPECT_TRUE(err < previous || err < 1e-12) << "depth " << depth << " error " << err;
     previous = err;
   }
   EXPECT_LT(previous, 1e-4);

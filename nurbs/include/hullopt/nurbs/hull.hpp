@@ -23,7 +23,7 @@ struct HullSurface {
 // (physics.md §1). x positions are in metres from the FP; *_fraction values are x / Lpp.
 struct Hydrostatics {
   double lpp = 0.0;
-  double beam = 0.0;             // maximum breadth at or below the waterline, both sides
+  double beam = 0.0;  // maximum breadth at or below the waterline, both sides
   double draft = 0.0;
   double volume = 0.0;           // displacement volume ∇ (m³)
   double wetted_surface = 0.0;   // S0: hull area below z = 0, both sides (m²)
@@ -47,8 +47,8 @@ struct Hydrostatics {
 namespace hullopt::nurbs {
 
 struct HydrostaticsOptions {
-  int gauss_points = 6;    // Gauss–Legendre points per direction in a quadrature cell
-  int max_depth = 7;       // bisection levels for cells cut by a trim or the waterline
+  int gauss_points = 6;         // Gauss–Legendre points per direction in a quadrature cell
+  int max_depth = 7;            // bisection levels for cells cut by a trim or the waterline
   int section_resolution = 12;  // marching-squares cells per knot span for sections
   double pmb_tolerance = 1e-3;  // A/A_M >= 1 - tolerance counts as parallel middle body
 };
@@ -67,14 +67,25 @@ struct HullIntegrals {
   double waterplane_moment_x = 0.0;
   double max_half_breadth = 0.0;
 };
-HullIntegrals integrate(const HullSurface& hull, double x_from, double x_to, const HydrostaticsOptions& options = {});
+HullIntegrals integrate(const HullSurface& hull, double x_from, double x_to,
+                        const HydrostaticsOptions& options = {});
 
 // Sectional area A(x) of the underwater hull, both sides; chords of the section polygon deviate
 // from the curve by at most chord_tolerance x the patch size.
-double sectional_area(const HullSurface& hull, double x, int resolution = 12, double chord_tolerance = 1e-9);
+double sectional_area(const HullSurface& hull, double x, int resolution = 12,
+                      double chord_tolerance = 1e-9);
 
-// Section (x = const, or waterline z = const) as polylines of the starboard side, in the ship frame.
-std::vector<std::vector<Point3>> section_curves(const HullSurface& hull, double x, int resolution = 12);
-std::vector<std::vector<Point3>> waterline_curves(const HullSurface& hull, double z, int resolution = 12);
+// x (m from FP) where the parallel middle body ends, aft or forward: A(x)/A_M falls to 1 -
+// tolerance (found by a march from midship, then regula falsi). Returns Lpp/2 when even midship is
+// not full.
+double parallel_middle_body_end(const HullSurface& hull, double midship_area, bool aft,
+                                double tolerance = 1e-3);
+
+// Section (x = const, or waterline z = const) as polylines of the starboard side, in the ship
+// frame.
+std::vector<std::vector<Point3>> section_curves(const HullSurface& hull, double x,
+                                                int resolution = 12);
+std::vector<std::vector<Point3>> waterline_curves(const HullSurface& hull, double z,
+                                                  int resolution = 12);
 
 }  // namespace hullopt::nurbs

@@ -51,8 +51,12 @@ struct ShiftOptions {
   // ξ_e; NaN: automatic, the forward end of the end profile (where the keel starts to rise aft,
   // or the forefoot forward), so the profile and the perpendicular's section stay put.
   double end = std::numeric_limits<double>::quiet_NaN();
-  int stations = 24;  // Gauss stations of the area-curve integrals on [Lp, ξ_e]
+  int stations = 12;  // Gauss stations of the area-curve integrals on [Lp, ξ_e]
 };
+
+// Cp, Lp and A_M of one half body, measured on the hull (its half-body integral, midship section
+// and parallel-middle-body search only: cheaper than the full hydrostatics).
+AreaCurve measure_area_curve(const HullSurface& hull, HalfBody half, double pmb_tolerance = 1e-3);
 
 // Measures the area curve of one half body and solves the shift for (ΔCp, ΔLp) without applying
 // it (no throw for crossing sections: min_slope tells). Throws ModifyError for a hull with no
@@ -112,7 +116,7 @@ MainDimensions main_dimensions(const HullSurface& hull, const Hydrostatics& hydr
 
 struct ConstraintSettings {
   double min_volume_ratio = 0.998;
-  double dimension_tolerance = 1e-6;  // relative
+  double dimension_tolerance = 1e-5;  // relative (the measured beam carries ~1e-7 of search noise)
 };
 
 GeometricConstraints geometric_constraints(const MainDimensions& reference_dims,

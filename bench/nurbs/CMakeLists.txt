@@ -1,0 +1,3 @@
+# Hull-form modification speed: modify (blend then shift) and the hydrostatics of the result.
+add_executable(bench_modify bench_modify.cpp)
+target_link_libraries(bench_modify PRIVATE hullopt::nurbs hullopt_warnings)
