@@ -10,7 +10,6 @@
 #include "hullopt/nurbs/evaluate.hpp"
 #include "hullopt/nurbs/fit.hpp"
 #include "hullopt/nurbs/intersect.hpp"
-#include "hullopt/nurbs/project.hpp"
 
 namespace hullopt::nurbs {
 namespace {
@@ -130,6 +129,54 @@ std::pair<double, double> x_extent(const HullSurface& hull, double top) {
   return {lo, hi};
 }
 
+// Closest point on a surface by Gauss–Newton from the nearest point of a sample grid.
+struct Sampled {
+  const Surface* s;
+  int n_u, n_v;
+  std::vector<Point3> pts;
+};
+
+Sampled sample(const Surface& s, int n_u, int n_v) {
+  Sampled out{&s, n_u, n_v, {}};
+  for (int a = 0; a <= n_u; ++a)
+    for (int b = 0; b <= n_v; ++b)
+      out.pts.push_back(point(s, s.u_min() + (s.u_max() - s.u_min()) * a / n_u,
+                              s.v_min() + (s.v_max() - s.v_min()) * b / n_v));
+  return out;
+}
+
+double distance_to(const Sampled& g, const Point3& p) {
+  size_t best = 0;
+  double d2 = std::numeric_limits<double>::infinity();
+  for (size_t k = 0; k < g.pts.size(); ++k) {
+    const double e = (g.pts[k] - p).squaredNorm();
+    if (e < d2) {
+      d2 = e;
+      best = k;
+    }
+  }
+  const Surface& s = *g.s;
+  double u = s.u_min() + (s.u_max() - s.u_min()) *
+                             static_cast<double>(best / static_cast<size_t>(g.n_v + 1)) / g.n_u;
+  double v = s.v_min() + (s.v_max() - s.v_min()) *
+                             static_cast<double>(best % static_cast<size_t>(g.n_v + 1)) / g.n_v;
+  double dist = std::sqrt(d2);
+  for (int it = 0; it < 30; ++it) {
+    const SurfaceDerivatives d = derivatives(s, u, v, 1);
+    const Point3 r = d.s - p;
+    dist = std::min(dist, r.norm());
+    const double a = d.su.dot(d.su), b = d.su.dot(d.sv), c = d.sv.dot(d.sv);
+    const double det = a * c - b * b;
+    if (!(det > 0)) break;
+    const double gu = r.dot(d.su), gv = r.dot(d.sv);
+    const double du = -(c * gu - b * gv) / det, dv = -(a * gv - b * gu) / det;
+    u = std::clamp(u + du, s.u_min(), s.u_max());
+    v = std::clamp(v + dv, s.v_min(), s.v_max());
+    if (std::abs(du) + std::abs(dv) < 1e-14) break;
+  }
+  return std::min(dist, (point(s, u, v) - p).norm());
+}
+
 }  // namespace
 
 HullSurface refit(const HullSurface& hull, const RefitLayout& layout) {
@@ -208,6 +255,8 @@ RefitReport refit_deviation(const HullSurface& original, const HullSurface& refi
   RefitReport r;
   const double top = layout.top * original.draft;
   double sum2 = 0.0;
+  std::vector<Sampled> grids;
+  for (const Patch& q : refitted.patches) grids.push_back(sample(q.surface, 120, 60));
   for (const Patch& patch : original.patches) {
     const Surface& s = patch.surface;
     const auto trims = trim_polygons(patch, 1e-5);
@@ -219,9 +268,11 @@ RefitReport refit_deviation(const HullSurface& original, const HullSurface& refi
         const Point3 p = point(s, u, v);
         if (p.z() > top) continue;
         double d = std::numeric_limits<double>::infinity();
-        for (const Patch& q : refitted.patches)
-          d = std::min(d, project(q.surface, p, 1e-10).distance);
-        r.max_deviation = std::max(r.max_deviation, d);
+        for (const Sampled& g : grids) d = std::min(d, distance_to(g, p));
+        if (d > r.max_deviation) {
+          r.max_deviation = d;
+          r.worst = p;
+        }
         sum2 += d * d;
         ++r.samples;
       }

@@ -4,3 +4,4 @@ hullopt_test(test_nurbs_generate SOURCES test_generate.cpp LIBS hullopt::nurbs L
 hullopt_test(test_nurbs_frame SOURCES test_frame.cpp LIBS hullopt::nurbs LABELS nurbs)
 hullopt_test(test_nurbs_blend SOURCES test_blend.cpp LIBS hullopt::nurbs LABELS nurbs)
 hullopt_test(test_nurbs_modify_hull SOURCES test_modify_hull.cpp LIBS hullopt::nurbs LABELS nurbs)
+hullopt_test(test_nurbs_refit SOURCES test_refit.cpp LIBS hullopt::nurbs LABELS nurbs)

@@ -25,6 +25,7 @@ struct RefitReport {
   double wetted_surface_change = 0.0;
   double midship_gap = 0.0;  // largest gap between the two patches along midship (m)
   int samples = 0;
+  Point3 worst = Point3::Zero();  // where the deviation is largest
 };
 
 // The hull sampled by sections x = const (clustered towards the ends), each section chained from
