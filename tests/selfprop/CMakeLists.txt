@@ -4,5 +4,18 @@ hullopt_test(test_selfprop_body_force SOURCES test_body_force.cpp LIBS hullopt::
 hullopt_test(test_selfprop_powering SOURCES test_powering.cpp LIBS hullopt::selfprop LABELS selfprop)
 hullopt_test(test_selfprop_loop SOURCES test_loop.cpp LIBS hullopt::selfprop LABELS selfprop)
 if(TARGET hullopt_rans AND EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/test_rans.cpp")
-  hullopt_test(test_selfprop_rans SOURCES test_rans.cpp LIBS hullopt::selfprop hullopt::rans LABELS selfprop slow)
+  # One ctest entry with both labels set directly (the discovered tests of hullopt_test keep only
+  # the first label with CMake 3.25's gtest_discover_tests).
+  add_executable(test_selfprop_rans test_rans.cpp)
+  target_link_libraries(test_selfprop_rans PRIVATE hullopt::selfprop hullopt::rans hullopt_warnings
+                        GTest::gtest_main)
+  target_compile_definitions(test_selfprop_rans PRIVATE HULLOPT_SHARED_DIR="${HULLOPT_SHARED_DIR}"
+                             HULLOPT_SOURCE_DIR="${PROJECT_SOURCE_DIR}" HULLOPT_BINARY_DIR="${PROJECT_BINARY_DIR}")
+  add_test(NAME selfprop_rans_actuator_disk COMMAND test_selfprop_rans)
+  set_tests_properties(selfprop_rans_actuator_disk PROPERTIES LABELS "selfprop;slow" TIMEOUT 900)
+endif()
+# The command line, run as a user would; skips when the hullopt executable was not built.
+hullopt_test(test_selfprop_cli SOURCES test_cli.cpp LIBS hullopt::selfprop LABELS selfprop)
+if(TARGET hullopt)
+  add_dependencies(test_selfprop_cli hullopt)
 endif()

@@ -168,6 +168,27 @@ TEST(SelfPropulsionLoop, FindsTheClosedFormShipPoint) {
   EXPECT_NEAR(r.axial_scale, 1.0, 5e-3);
 }
 
+TEST(SelfPropulsionLoop, InflowSamplingOffTheDiskGivesTheSameShipPoint) {
+  // The analytic flow does not vary along the shaft, so sampling at ±D/4 must change nothing.
+  const Propeller p = tanker_screw();
+  Conditions c;
+  c.reynolds = 4.6e6;
+  const double u0 = c.reynolds * c.nu / 5.5172;
+  Settings s;
+  s.iterations_per_update = 40;
+  s.force_tolerance = 1e-4;
+  s.rate_tolerance = 1e-5;
+  s.max_updates = 200;
+  AnalyticFlow a(p.geometry, 4.2e-3, 0.2, c.rho, u0, 5.5172, 0.05);
+  const SelfPropulsionResult ra = run_self_propulsion(a, p, c, s);
+  s.inflow_sampling_offset = 0.25;
+  AnalyticFlow b(p.geometry, 4.2e-3, 0.2, c.rho, u0, 5.5172, 0.05);
+  const SelfPropulsionResult rb = run_self_propulsion(b, p, c, s);
+  ASSERT_TRUE(ra.converged && rb.converged);
+  EXPECT_NEAR(rb.n / ra.n, 1.0, 1e-4);
+  EXPECT_NEAR(rb.one_minus_we, ra.one_minus_we, 1e-4);
+}
+
 TEST(SelfPropulsionLoop, ResultsAsJsonAndDiskFiles) {
   const Propeller p = tanker_screw();
   Conditions c;
