@@ -210,8 +210,9 @@ struct Solver::Impl {
       b += (apr - ap) * U[c];
       A.ap[c] = apr;
       for (int q = 0; q < 3; ++q) rhs[static_cast<std::size_t>(q)][c] = b[q];
-      D[c] =
-          m.vol[c] / (s.coupling == Coupling::Simplec ? std::max(apr - anb_sum, 1e-12 * apr) : apr);
+      // SIMPLEC: V / (a_P - sum a_nb), bounded below by (1/alpha - 1) a_P where a cell's net inflow
+      // (a transient mass imbalance) would make the difference tiny or negative.
+      D[c] = m.vol[c] / (s.coupling == Coupling::Simplec ? std::max(apr - anb_sum, apr - ap) : apr);
     }
   }
 
@@ -362,8 +363,7 @@ struct Solver::Impl {
       });
       U[c] -= D[c] / m.vol[c] * g;
     }
-    const double ap_relax =
-        s.coupling == Coupling::Simplec ? s.pressure_relaxation : s.pressure_relaxation;
+    const double ap_relax = s.pressure_relaxation;
 #pragma omp parallel for num_threads(ntc) schedule(static)
     for (std::size_t c = 0; c < nc; ++c) p[c] += ap_relax * pc[c];
     return mass;

@@ -14,14 +14,28 @@ WallLines build_wall_lines(const Mesh& m) {
     for (int hi = 0; hi < 2; ++hi) {
       auto& group = out.sides[static_cast<std::size_t>(2 * d + hi)];
       const int t = hi == 1 ? F.dims.n[ud] - 1 : 0;
+      // Does this side hold walls at all? Then its symmetry faces (e.g. the centreplane ahead of
+      // the bow and behind the stern of a grid without polar lines) start wake lines.
+      bool side_has_wall = false;
+      for (int k = 0; k < F.dims.n[2] && !side_has_wall; ++k)
+        for (int j = 0; j < F.dims.n[1] && !side_has_wall; ++j)
+          for (int i = 0; i < F.dims.n[0]; ++i) {
+            std::array<int, 3> a{i, j, k};
+            if (a[ud] == t && F.kind[F.index(i, j, k)] == FaceKind::Wall) {
+              side_has_wall = true;
+              break;
+            }
+          }
       for (int k = 0; k < F.dims.n[2]; ++k)
         for (int j = 0; j < F.dims.n[1]; ++j)
           for (int i = 0; i < F.dims.n[0]; ++i) {
             std::array<int, 3> a{i, j, k};
             if (a[ud] != t) continue;
             const std::size_t f = F.index(i, j, k);
-            if (F.kind[f] != FaceKind::Wall) continue;
+            const bool wake = F.kind[f] == FaceKind::Symmetry && side_has_wall;
+            if (F.kind[f] != FaceKind::Wall && !wake) continue;
             WallLine L;
+            L.wake = wake;
             L.face = f;
             L.dir = d;
             if (hi == 1) a[ud] -= 1;
@@ -73,7 +87,7 @@ void baldwin_lomax(const Mesh& m, const WallLines& lines, const std::vector<Eige
 #pragma omp for schedule(static)
       for (long l = 0; l < n; ++l) {
         const WallLine& L = group[static_cast<std::size_t>(l)];
-        const double utau = friction_velocity(m, L, U, nu);
+        const double utau = L.wake ? 0.0 : friction_velocity(m, L, U, nu);
         y.resize(static_cast<std::size_t>(L.count));
         om.resize(static_cast<std::size_t>(L.count));
         for (int t = 0; t < L.count; ++t) {
@@ -86,13 +100,14 @@ void baldwin_lomax(const Mesh& m, const WallLines& lines, const std::vector<Eige
         // bl_search_fraction of the line's length nor bl_max_distance (so it cannot lock onto the
         // wake behind the stern or reach the wall on the other side).
         const double ysearch = std::min(s.bl_search_fraction * y.back(), s.bl_max_distance);
-        double fmax = 0.0, ymax = 0.0, umax = 0.0;
+        double fmax = 0.0, ymax = 0.0, umax = 0.0, umin = 1e300;
         for (int t = 0; t < L.count && (t < 3 || y[static_cast<std::size_t>(t)] <= ysearch); ++t) {
           const auto c = static_cast<std::size_t>(static_cast<long>(L.first) + t * L.step);
           const double yp = y[static_cast<std::size_t>(t)] * utau / nu;
-          const double F = y[static_cast<std::size_t>(t)] * om[static_cast<std::size_t>(t)] *
-                           (1.0 - std::exp(-yp / kAplus));
+          const double damp = L.wake ? 1.0 : 1.0 - std::exp(-yp / kAplus);
+          const double F = y[static_cast<std::size_t>(t)] * om[static_cast<std::size_t>(t)] * damp;
           umax = std::max(umax, U[c].norm());
+          umin = std::min(umin, U[c].norm());
           if (F > fmax) {
             fmax = F;
             ymax = y[static_cast<std::size_t>(t)];
@@ -100,9 +115,11 @@ void baldwin_lomax(const Mesh& m, const WallLines& lines, const std::vector<Eige
             break;
           }
         }
-        const double udif = umax;  // min |U| = 0 at the wall
-        const double fwake =
-            fmax > 0.0 ? std::min(ymax * fmax, s.bl_cwk * ymax * udif * udif / fmax) : 0.0;
+        const double udif = L.wake ? umax - umin : umax;  // min |U| = 0 at a wall
+        double fwake = 0.0;
+        if (fmax > 0.0)
+          fwake = L.wake ? s.bl_cwk * ymax * udif * udif / fmax
+                         : std::min(ymax * fmax, s.bl_cwk * ymax * udif * udif / fmax);
         bool outer = false;
         for (int t = 0; t < L.count; ++t) {
           const auto c = static_cast<std::size_t>(static_cast<long>(L.first) + t * L.step);
@@ -113,7 +130,7 @@ void baldwin_lomax(const Mesh& m, const WallLines& lines, const std::vector<Eige
           const double r = ymax > 0.0 ? kCkleb * yy / ymax : 0.0;
           const double kleb = 1.0 / (1.0 + 5.5 * std::pow(r, 6));
           const double outv = kK * kCcp * fwake * kleb;
-          if (!outer && inner >= outv && t > 0) outer = true;
+          if (!outer && (L.wake || (inner >= outv && t > 0))) outer = true;
           const double v = outer ? outv : inner;
           if (yy < best[c]) {
             best[c] = yy;
@@ -134,6 +151,7 @@ std::vector<WallPoint> wall_yplus(const Mesh& m, const WallLines& lines,
   const double nu = 1.0 / reynolds;
   for (const auto& group : lines.sides)
     for (const auto& L : group) {
+      if (L.wake) continue;
       WallPoint w;
       w.cell = L.first;
       w.xw = L.xw;

@@ -20,6 +20,7 @@ struct WallLine {
   int count = 0;          ///< cells on the line
   Eigen::Vector3d xw, n;  ///< wall face centre, unit normal into the flow
   double area = 0.0;
+  bool wake = false;  ///< leaves a non-wall face of a side that holds walls (free-shear-layer mode)
 };
 
 /// Lines grouped by block side (fixed order), so that each group touches distinct cells.

@@ -2,3 +2,10 @@
 hullopt_test(test_rans_laminar SOURCES test_laminar.cpp LIBS hullopt::rans LABELS rans)
 hullopt_test(test_rans_turbulent SOURCES test_turbulent.cpp LIBS hullopt::rans LABELS rans)
 hullopt_test(test_rans_order SOURCES test_order.cpp LIBS hullopt::rans LABELS rans)
+
+hullopt_test(test_rans_solver SOURCES test_solver.cpp LIBS hullopt::rans LABELS rans)
+# The command line, run as a user would; skips when the hullopt executable was not built.
+hullopt_test(test_rans_cli SOURCES test_cli.cpp LIBS hullopt::rans nlohmann_json::nlohmann_json LABELS rans)
+if(TARGET hullopt)
+  add_dependencies(test_rans_cli hullopt)
+endif()

@@ -1,0 +1,95 @@
+// `hullopt rans`: a small plate grid written as .vts, run as a user would; bad input exits 2 and
+// leaves no result behind.
+#include <gtest/gtest.h>
+
+#include <sys/wait.h>
+
+#include <array>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "grids.hpp"
+#include "hullopt/rans/vts.hpp"
+
+namespace fs = std::filesystem;
+namespace hr = hullopt::rans;
+
+namespace {
+
+const fs::path kExe = fs::path(HULLOPT_BINARY_DIR) / "bin" / "hullopt";
+
+int run_cli(const std::string& args, std::string* out = nullptr) {
+  const std::string cmd = kExe.string() + " rans " + args + " 2>&1";
+  FILE* p = popen(cmd.c_str(), "r");
+  if (p == nullptr) return -1;
+  std::array<char, 4096> buf{};
+  std::string text;
+  std::size_t n = 0;
+  while ((n = std::fread(buf.data(), 1, buf.size(), p)) > 0) text.append(buf.data(), n);
+  const int st = pclose(p);
+  if (out != nullptr) *out = text;
+  return WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+}
+
+}  // namespace
+
+TEST(RansCli, PlateRunWritesTheResults) {
+  if (!fs::exists(kExe)) GTEST_SKIP() << kExe << " not built";
+  const fs::path dir = fs::path(HULLOPT_BINARY_DIR) / "test_rans_cli";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  hr::test::PlateSpec ps;
+  ps.n_plate = 30;
+  ps.n_normal = 24;
+  ps.first_z = 3e-4;
+  const auto g = hr::test::flat_plate(ps);
+  hr::write_grid_vts(g, dir / "plate.vts");
+  const auto back = hr::read_grid_vts(dir / "plate.vts");
+  ASSERT_EQ(back.points.size(), g.points.size());
+  EXPECT_EQ(back.tags, g.tags);
+  std::string out;
+  const int rc = run_cli((dir / "plate.vts").string() +
+                             " --rn 1e5 --model laminar --iterations 400 --threads 1 -o " +
+                             (dir / "out").string(),
+                         &out);
+  ASSERT_EQ(rc, 0) << out;
+  for (const char* f : {"forces.json", "residuals.csv", "fields.vts", "wake.csv"})
+    EXPECT_TRUE(fs::exists(dir / "out" / f)) << f;
+  std::ifstream js(dir / "out" / "forces.json");
+  const auto j = nlohmann::json::parse(js);
+  for (const char* k : {"ct", "cf", "cp", "iterations", "converged"})
+    EXPECT_TRUE(j.contains(k)) << k;
+  EXPECT_NEAR(j["cf"].get<double>() / (1.328 / std::sqrt(1e5)), 1.0, 0.05);
+  // The field file reads back as a grid (it carries the tags).
+  EXPECT_NO_THROW(hr::read_grid_vts(dir / "out" / "fields.vts"));
+}
+
+TEST(RansCli, BadInputExitsTwoAndWritesNothing) {
+  if (!fs::exists(kExe)) GTEST_SKIP() << kExe << " not built";
+  const fs::path dir = fs::path(HULLOPT_BINARY_DIR) / "test_rans_cli_bad";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  std::string out;
+  EXPECT_EQ(run_cli((dir / "missing.vts").string() + " -o " + (dir / "o1").string(), &out), 2)
+      << out;
+  EXPECT_NE(out.find("missing.vts"), std::string::npos) << out;
+  hr::write_grid_vts(hr::test::flat_plate({}), dir / "plate.vts");
+  EXPECT_EQ(run_cli((dir / "plate.vts").string() + " --rn -5 -o " + (dir / "o2").string(), &out), 2)
+      << out;
+  EXPECT_EQ(
+      run_cli((dir / "plate.vts").string() + " --iterations 0 -o " + (dir / "o3").string(), &out),
+      2)
+      << out;
+  EXPECT_EQ(
+      run_cli((dir / "plate.vts").string() + " --model kepsilon -o " + (dir / "o4").string(), &out),
+      2)
+      << out;
+  std::ofstream(dir / "junk.vts")
+      << "<VTKFile type=\"StructuredGrid\"><StructuredGrid WholeExtent=\"0 1 0 1 0 1\">";
+  EXPECT_EQ(run_cli((dir / "junk.vts").string() + " -o " + (dir / "o5").string(), &out), 2) << out;
+  for (const char* o : {"o1", "o2", "o3", "o4", "o5"})
+    EXPECT_FALSE(fs::exists(dir / o / "forces.json")) << o;
+}

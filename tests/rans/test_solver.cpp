@@ -1,0 +1,142 @@
+// Solver behaviour: actuator-disk momentum balance, restart, divergence detection, determinism,
+// bad input.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+
+#include "grids.hpp"
+#include "hullopt/rans/solver.hpp"
+
+namespace hr = hullopt::rans;
+
+namespace {
+
+// A channel x in [-1, 2], y and z in [-0.5, 0.5] with symmetry sides.
+hr::test::StructuredGrid channel(int n) {
+  std::vector<double> x, y;
+  for (int i = 0; i <= 3 * n; ++i) x.push_back(-1.0 + 3.0 * i / (3 * n));
+  for (int j = 0; j <= n; ++j) y.push_back(-0.5 + static_cast<double>(j) / n);
+  auto g = hr::test::box(x, y, y);
+  g.fill_tags(hr::test::Side::IMin, hr::test::Boundary::Inflow);
+  g.fill_tags(hr::test::Side::IMax, hr::test::Boundary::Outflow);
+  return g;
+}
+
+hr::Settings laminar(double re) {
+  hr::Settings s;
+  s.reynolds = re;
+  s.model = hr::TurbulenceModel::Laminar;
+  return s;
+}
+
+}  // namespace
+
+TEST(RansSolver, ActuatorDiskMomentumBalanceCloses) {
+  const auto g = channel(12);
+  hr::Settings s = laminar(1e3);
+  s.residual_drop = 1e-6;
+  hr::Solver solver(g, s);
+  // Uniform axial force density in a disk of radius 0.25, thickness 0.25 at x = 0 (cell centres).
+  const auto xc = solver.cell_centres();
+  const auto vol = solver.cell_volumes();
+  std::vector<Eigen::Vector3d> f(xc.size(), Eigen::Vector3d::Zero());
+  double thrust = 0.0;
+  for (std::size_t c = 0; c < xc.size(); ++c)
+    if (std::abs(xc[c].x()) < 0.125 && std::hypot(xc[c].y(), xc[c].z()) < 0.25) {
+      f[c] = Eigen::Vector3d(0.4, 0.0, 0.0);
+      thrust += 0.4 * vol[c];
+    }
+  solver.set_body_force(f);
+  const auto rep = solver.run(2000);
+  EXPECT_TRUE(rep.converged);
+  // x-momentum through two planes of cells, upstream and downstream of the disk: the difference of
+  // the integral of (u^2 + p) dA is the force on the fluid (symmetry sides carry no x-momentum;
+  // viscous stresses on the planes are O(1/Re) and included).
+  const auto u = solver.cell_velocities();
+  const auto p = solver.cell_pressures();
+  auto plane = [&](double x0) {
+    double best = 1e9;
+    for (const auto& x : xc)
+      if (std::abs(x.x() - x0) < std::abs(best - x0)) best = x.x();
+    double m = 0.0;
+    const double a = 1.0 / (12.0 * 12.0);
+    for (std::size_t c = 0; c < xc.size(); ++c)
+      if (xc[c].x() == best) m += (u[c].x() * u[c].x() + p[c]) * a;
+    return m;
+  };
+  const double m_in = plane(-0.7), m_out = plane(1.3);
+  std::printf("thrust %.6f, momentum flux change %.6f, ratio %.5f\n", thrust, m_out - m_in,
+              (m_out - m_in) / thrust);
+  EXPECT_NEAR((m_out - m_in) / thrust, 1.0, 0.01);
+}
+
+TEST(RansSolver, RestartEqualsContinuousRun) {
+  const auto g = hr::test::flat_plate({});
+  hr::Settings s = laminar(1e5);
+  s.model = hr::TurbulenceModel::BaldwinLomax;
+  hr::Solver a(g, s), b(g, s);
+  a.run(60);
+  b.run(25);
+  const hr::State st = b.state();
+  hr::Solver c(g, s);
+  c.set_state(st);
+  c.run(35);
+  const auto ua = a.cell_velocities(), uc = c.cell_velocities();
+  for (std::size_t i = 0; i < ua.size(); ++i) ASSERT_EQ(ua[i], uc[i]) << "cell " << i;
+  EXPECT_EQ(a.forces().ct, c.forces().ct);
+}
+
+TEST(RansSolver, SameThreadCountGivesIdenticalResults) {
+  const auto g = channel(16);  // 12288 cells: large enough to run in parallel
+  for (int threads : {1, 2}) {
+    hr::Settings s = laminar(1e3);
+    s.threads = threads;
+    hr::Solver a(g, s), b(g, s);
+    a.run(6);
+    b.run(6);
+    const auto ua = a.cell_velocities(), ub = b.cell_velocities();
+    for (std::size_t i = 0; i < ua.size(); ++i)
+      ASSERT_EQ(ua[i], ub[i]) << threads << " threads, cell " << i;
+  }
+}
+
+TEST(RansSolver, DivergenceIsReportedWithIterationAndCell) {
+  const auto g = channel(8);
+  hr::Settings s = laminar(1e3);
+  hr::Solver solver(g, s);
+  // A force density that accelerates the fluid without bound in a closed-off region is not a
+  // blow-up the solver can absorb: 1e6 per unit volume against a free stream of 1.
+  std::vector<Eigen::Vector3d> f(solver.cell_count(), Eigen::Vector3d::Zero());
+  f[solver.cell_count() / 2] = Eigen::Vector3d(0.0, 1e7, 0.0);
+  solver.set_body_force(f);
+  try {
+    solver.run(200);
+    FAIL() << "no divergence reported";
+  } catch (const hr::DivergenceError& e) {
+    std::printf("%s\n", e.what());
+    EXPECT_GT(e.iteration(), 0);
+    EXPECT_NE(std::string(e.what()).find("iteration"), std::string::npos);
+    EXPECT_NE(std::string(e.what()).find("cell ("), std::string::npos);
+  }
+}
+
+TEST(RansSolver, BadInputIsRejected) {
+  auto g = hr::test::flat_plate({});
+  hr::Settings s = laminar(1e5);
+  s.reynolds = -1.0;
+  EXPECT_THROW(hr::Solver(g, s), hr::SetupError);
+  s.reynolds = 1e5;
+  s.max_iterations = -3;
+  EXPECT_THROW(hr::Solver(g, s), hr::SetupError);
+  s.max_iterations = 10;
+  auto folded = g;
+  std::swap(folded.point(3, 0, 3), folded.point(3, 0, 4));  // a cell turned inside out
+  std::swap(folded.point(3, 1, 3), folded.point(3, 1, 4));
+  EXPECT_THROW(hr::Solver(folded, s), hr::SetupError);
+  auto untagged = g;
+  untagged.tags[0].clear();
+  EXPECT_THROW(hr::Solver(untagged, s), std::exception);
+  hr::Solver ok(g, s);
+  EXPECT_THROW(ok.set_body_force(std::vector<Eigen::Vector3d>(3)), hr::SetupError);
+}
