@@ -22,6 +22,7 @@ int main(int argc, char** argv) {
   const long cells = argc > 2 ? std::atol(argv[2]) : 30000;
   const int towed = argc > 3 ? std::atoi(argv[3]) : 400;
   const int per_update = argc > 4 ? std::atoi(argv[4]) : 50;
+  const int max_updates = argc > 5 ? std::atoi(argv[5]) : 20;
   const double rn = 3.11e6;  // the paper's tanker point (Table III)
 
   hullopt::nurbs::TankerParameters tp;
@@ -50,7 +51,7 @@ int main(int argc, char** argv) {
   sp::Settings ss;
   ss.towed_iterations = towed;
   ss.iterations_per_update = per_update;
-  ss.max_updates = 20;
+  ss.max_updates = max_updates;
   double t_towed = 0.0;
   t0 = clock::now();
   auto last = t0;
