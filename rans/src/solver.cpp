@@ -170,7 +170,7 @@ struct Solver::Impl {
               const double lo = std::min(U[up][q], U[dn][q]), hiv = std::max(U[up][q], U[dn][q]);
               corr[q] = std::clamp(ho[q], lo, hiv) - U[up][q];
             }
-          b -= Fo * corr;
+          b -= Fo * s.convection_blend * corr;
           return;
         }
         const double Db = F.gcoef[f];

@@ -60,6 +60,7 @@ struct Settings {
   double velocity_relaxation = 0.8;
   double pressure_relaxation = 1.0;  ///< SIMPLEC: 1; SIMPLE: about 1 - velocity_relaxation
   bool bounded_convection = true;    ///< clip the linear-upwind face value between the two cells
+  double convection_blend = 1.0;     ///< 0 = first-order upwind … 1 = (bounded) linear upwind
   int momentum_sweeps = 2;           ///< symmetric line Gauss-Seidel sweeps per momentum solve
   double pressure_tolerance =
       0.05;  ///< relative residual drop of the pressure correction per iteration
