@@ -8,6 +8,7 @@
 #include "hullopt/nurbs/blend.hpp"
 #include "hullopt/nurbs/evaluate.hpp"
 #include "hullopt/nurbs/measure.hpp"
+#include "hullopt/nurbs/modify.hpp"
 
 namespace hullopt::nurbs {
 namespace {
@@ -78,6 +79,34 @@ double fixed_region_limit(const HullSurface& hull, HalfBody half, double xi_fixe
       }
   }
   return limit;
+}
+
+// Inserts knots so that no knot span is longer in x than `h` (sampled along the span).
+void refine_for_shift(Surface& s, double h) {
+  for (const Direction dir : {Direction::u, Direction::v}) {
+    const std::vector<double>& k = dir == Direction::u ? s.knots_u : s.knots_v;
+    const int p = dir == Direction::u ? s.degree_u : s.degree_v;
+    std::vector<double> extra;
+    for (size_t i = static_cast<size_t>(p); i + 1 < k.size() - static_cast<size_t>(p); ++i) {
+      if (k[i + 1] <= k[i]) continue;
+      double extent = 0.0;
+      for (int m = 0; m <= 8; ++m) {
+        const double o = dir == Direction::u ? s.v_min() + (s.v_max() - s.v_min()) * m / 8.0
+                                             : s.u_min() + (s.u_max() - s.u_min()) * m / 8.0;
+        double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+        for (int t = 0; t <= 4; ++t) {
+          const double w = k[i] + (k[i + 1] - k[i]) * t / 4.0;
+          const double x = dir == Direction::u ? point(s, w, o).x() : point(s, o, w).x();
+          lo = std::min(lo, x);
+          hi = std::max(hi, x);
+        }
+        extent = std::max(extent, hi - lo);
+      }
+      const int n = std::min(64, static_cast<int>(std::ceil(extent / h)) - 1);
+      for (int j = 1; j <= n; ++j) extra.push_back(k[i] + (k[i + 1] - k[i]) * j / (n + 1));
+    }
+    if (!extra.empty()) s = refine_knots(s, dir, extra);
+  }
 }
 
 std::string design_text(double dcp, double dlp) {
@@ -209,6 +238,11 @@ HullSurface apply_shift(const HullSurface& hull, const ShiftPlan& plan) {
   HullSurface out = hull;
   const double mid = 0.5 * hull.lpp;
   const double sign = plan.curve.half == HalfBody::aft ? 1.0 : -1.0;
+  // Trimmed faces of shipyard files often have coarse nets (a bottom plane of 2 x 2 poles over the
+  // whole length) that cannot follow the shift, and their neighbours would part from them. Knot
+  // insertion (exact: geometry and trims unchanged) first makes every span short in x.
+  for (Patch& p : out.patches)
+    if (p.trimmed()) refine_for_shift(p.surface, 0.02 * mid);
   // Each pole moves with the section its x belongs to; equal poles stay equal, so shared patch
   // edges stay shared, and the spline space (smoothness, trims in (u, v)) is untouched.
   for (Patch& p : out.patches)

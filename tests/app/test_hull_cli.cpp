@@ -122,3 +122,70 @@ TEST(HullCli, BadInputGivesOneLineErrorsAndNonZeroExit) {
     EXPECT_NE(first.find(c.expect), std::string::npos) << c.args << " -> " << r.err;
   }
 }
+
+TEST(HullCli, ModifyPrintsHydrostaticsAndConstraints) {
+  const fs::path out = temp("modified.igs");
+  const CommandResult r =
+      run("hull modify " + example("tanker_v.igs") + " " + example("tanker_u.igs") +
+          " --T 0.5 --dcp 0.5 --dlp -1 --json -o " + out.string());
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  for (const char* key :
+       {"lpp", "beam", "draft", "volume", "wetted_surface", "lcb", "cb", "cm", "cp", "cwp",
+        "cp_aft", "cp_fwd", "patches", "constraints", "volume_ratio"})
+    EXPECT_TRUE(j.contains(key)) << key;
+  for (const char* key : {"displacement", "main_dimensions", "section_order", "feasible"})
+    EXPECT_TRUE(j["constraints"].contains(key)) << key;
+  EXPECT_NEAR(j["constraints"]["displacement"].get<double>(),
+              j["volume_ratio"].get<double>() - 0.998, 1e-12);
+  EXPECT_TRUE(j["constraints"]["feasible"].get<bool>());
+  // The written hull reads back with the printed hydrostatics.
+  const CommandResult info = run("hull info " + out.string() + " --json");
+  ASSERT_EQ(info.code, 0) << info.err;
+  const auto ji = nlohmann::json::parse(info.out);
+  EXPECT_NEAR(ji["volume"].get<double>(), j["volume"].get<double>(),
+              1e-9 * j["volume"].get<double>());
+  EXPECT_NEAR(ji["cp_aft"].get<double>(), j["cp_aft"].get<double>(), 1e-9);
+  // Shift only, in words.
+  const CommandResult text =
+      run("hull modify " + example("tanker_v.igs") + " --dcp -1 -o " + out.string());
+  ASSERT_EQ(text.code, 0) << text.err;
+  EXPECT_NE(text.out.find("constraints"), std::string::npos) << text.out;
+  EXPECT_NE(text.out.find("INFEASIBLE"), std::string::npos)
+      << text.out;  // ΔCp = -0.01 aft loses ~0.8 % of ∇
+}
+
+TEST(HullCli, ModifyRejectsBadDesignsInOneLine) {
+  const fs::path out = temp("rejected.igs");
+  const CommandResult cross =
+      run("hull modify " + example("tanker_v.igs") + " --dcp 1 --dcp-max 0.2 -o " + out.string());
+  EXPECT_EQ(cross.code, 2);
+  EXPECT_NE(cross.err.find("dCp = 1"), std::string::npos) << cross.err;
+  EXPECT_NE(cross.err.find("cross"), std::string::npos) << cross.err;
+  const CommandResult no_b =
+      run("hull modify " + example("tanker_v.igs") + " --T 0.5 -o " + out.string());
+  EXPECT_EQ(no_b.code, 2);
+  EXPECT_NE(no_b.err.find("parent B"), std::string::npos) << no_b.err;
+  const CommandResult box =
+      run("hull modify " + example("tanker_v.igs") + " --dlp 2 -o " + out.string());
+  EXPECT_EQ(box.code, 2);
+  EXPECT_NE(box.err.find("[-1, 1]"), std::string::npos) << box.err;
+}
+
+TEST(HullCli, ModifyShiftsTheTrimmedKvlcc2) {
+  const fs::path kvlcc2 = fs::path(HULLOPT_SHARED_DIR) / "reference/hulls/kvlcc2/ship_kvlcc2.igs";
+  if (!fs::exists(kvlcc2)) GTEST_SKIP() << "../shared/reference (KVLCC2) is not present";
+  const std::string file = kvlcc2.string() + " --draft 0.3586";
+  const CommandResult base = run("hull info " + file + " --json");
+  ASSERT_EQ(base.code, 0) << base.err;
+  const auto j0 = nlohmann::json::parse(base.out);
+  const fs::path out = temp("kvlcc2_shifted.igs");
+  const CommandResult r = run("hull modify " + file + " --dcp 1 --dlp 1 --json -o " + out.string());
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto j1 = nlohmann::json::parse(r.out);
+  // ΔCp = 0.01 and ΔLp = 0.02 measured on the modified trimmed faces; the fore body stays.
+  EXPECT_NEAR(j1["cp_aft"].get<double>() - j0["cp_aft"].get<double>(), 0.01, 2e-4);
+  EXPECT_NEAR(j1["pmb_fraction_aft"].get<double>() - j0["pmb_fraction_aft"].get<double>(), 0.02, 2e-3);
+  EXPECT_NEAR(j1["cp_fwd"].get<double>(), j0["cp_fwd"].get<double>(), 1e-4);
+  EXPECT_TRUE(j1["constraints"]["feasible"].get<bool>());
+}
