@@ -6,30 +6,41 @@ namespace hullopt::grid {
 
 std::string_view to_string(Boundary boundary) {
   switch (boundary) {
-    case Boundary::Wall: return "wall";
-    case Boundary::Symmetry: return "symmetry";
-    case Boundary::Inflow: return "inflow";
-    case Boundary::Outflow: return "outflow";
-    case Boundary::FarField: return "farfield";
-    case Boundary::Polar: return "polar";
-    case Boundary::Interior: return "interior";
+    case Boundary::Wall:
+      return "wall";
+    case Boundary::Symmetry:
+      return "symmetry";
+    case Boundary::Inflow:
+      return "inflow";
+    case Boundary::Outflow:
+      return "outflow";
+    case Boundary::FarField:
+      return "farfield";
+    case Boundary::Polar:
+      return "polar";
+    case Boundary::Interior:
+      return "interior";
   }
   return "unknown";
 }
 
 std::string_view to_string(Side side) {
-  static constexpr std::array<std::string_view, 6> names{"imin", "imax", "jmin", "jmax", "kmin", "kmax"};
+  static constexpr std::array<std::string_view, 6> names{"imin", "imax", "jmin",
+                                                         "jmax", "kmin", "kmax"};
   return names[static_cast<std::size_t>(side)];
 }
 
 std::array<int, 2> StructuredGrid::side_extent(Side side) const {
   switch (side) {
     case Side::IMin:
-    case Side::IMax: return {nj - 1, nk - 1};
+    case Side::IMax:
+      return {nj - 1, nk - 1};
     case Side::JMin:
-    case Side::JMax: return {ni - 1, nk - 1};
+    case Side::JMax:
+      return {ni - 1, nk - 1};
     case Side::KMin:
-    case Side::KMax: return {ni - 1, nj - 1};
+    case Side::KMax:
+      return {ni - 1, nj - 1};
   }
   return {0, 0};
 }
@@ -46,8 +57,8 @@ void StructuredGrid::set_tag(Side side, int a, int b, Boundary boundary) {
 
 void StructuredGrid::fill_tags(Side side, Boundary boundary) {
   const auto extent = side_extent(side);
-  tags[static_cast<std::size_t>(side)].assign(static_cast<std::size_t>(extent[0]) * static_cast<std::size_t>(extent[1]),
-                                              boundary);
+  tags[static_cast<std::size_t>(side)].assign(
+      static_cast<std::size_t>(extent[0]) * static_cast<std::size_t>(extent[1]), boundary);
 }
 
 void validate_layout(const StructuredGrid& grid) {
@@ -57,8 +68,8 @@ void validate_layout(const StructuredGrid& grid) {
   const auto expected = static_cast<std::size_t>(grid.ni) * static_cast<std::size_t>(grid.nj) *
                         static_cast<std::size_t>(grid.nk);
   if (grid.points.size() != expected)
-    throw GridError("grid holds " + std::to_string(grid.points.size()) + " points but ni*nj*nk = " +
-                    std::to_string(expected));
+    throw GridError("grid holds " + std::to_string(grid.points.size()) +
+                    " points but ni*nj*nk = " + std::to_string(expected));
   for (int s = 0; s < 6; ++s) {
     const auto side = static_cast<Side>(s);
     const auto extent = grid.side_extent(side);

@@ -1,0 +1,63 @@
+#pragma once
+// The O-O grid around the underwater hull (both sides, double body): surface grid on the NURBS,
+// algebraic initial volume grid, elliptic smoothing, quality gate. See docs/grid.md.
+
+#include <optional>
+#include <string>
+
+#include "hullopt/grid/quality.hpp"
+#include "hullopt/grid/structured_grid.hpp"
+#include "hullopt/nurbs/hull.hpp"
+
+namespace hullopt::grid {
+
+/// Grid levels with refinement ratio sqrt(2) per direction (paper §3.1, Stern et al. 2001).
+enum class GridLevel { Coarse, Medium, Fine };
+
+/// Cells per direction: i (along the ship), j (girth, both sides, even), k (wall-normal).
+struct CellCounts {
+  int i = 80, j = 48, k = 52;
+  [[nodiscard]] long total() const { return static_cast<long>(i) * j * k; }
+};
+CellCounts cell_counts(GridLevel level);
+/// Medium counts scaled by (cells / medium total)^(1/3); girth count kept even. Throws GridError
+/// for fewer than 2000 or more than 2e8 cells.
+CellCounts cell_counts(long cells);
+
+/// Propeller disk in the ship frame (m): centre x (aft of FP), centre z, diameter, hub diameter.
+struct PropellerDisk {
+  double x = 0.0, z = 0.0, diameter = 0.0, hub = 0.0;
+};
+
+struct GridSettings {
+  CellCounts cells = cell_counts(GridLevel::Medium);
+  double yplus = 1.0;        ///< target first-cell y+ at the wall
+  double reynolds = 3.11e6;  ///< Rn = U Lpp / nu (paper's model-scale point)
+  // Outer boundary: a half spheroid (z <= 0) from `upstream` Lpp ahead of the FP to `downstream`
+  // Lpp behind the AP with `radius` Lpp half-axes in y and z.
+  double upstream = 1.5, downstream = 2.0, radius = 1.5;
+  std::optional<PropellerDisk> propeller;
+  int smoothing_iterations = 60;  ///< elliptic (Laplace) sweeps over the outer part of the grid
+  QualityLimits limits;
+};
+
+/// First-cell height (m) for a target y+ from a flat-plate estimate: u_tau = U sqrt(C_F/2) with
+/// the ITTC-1957 line C_F = 0.075 / (log10 Rn - 2)^2, so y1 / Lpp = y+ sqrt(2 / C_F) / Rn.
+double first_cell_height(double lpp, double yplus, double reynolds);
+
+struct HullGrid {
+  StructuredGrid grid;
+  QualityReport report;
+};
+
+/// Generates, checks and returns the grid. Throws GridError (naming the failed cells and why)
+/// when the hull cannot be gridded or the grid fails the quality gate: a failing grid is never
+/// returned.
+HullGrid generate_hull_grid(const nurbs::HullSurface& hull, const GridSettings& settings = {});
+
+/// The same grid and report without the gate (for diagnosis: `hullopt grid --report` of a failing
+/// grid, tests of the gate). Never hand its grid to a solver unless report.passed.
+HullGrid build_hull_grid_unchecked(const nurbs::HullSurface& hull,
+                                   const GridSettings& settings = {});
+
+}  // namespace hullopt::grid

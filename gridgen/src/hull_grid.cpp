@@ -1,0 +1,380 @@
+// The O-O volume grid: marching from the wall along progressively smoothed normals (orthogonal,
+// exact first-cell height), blended into straight lines to a half-spheroid outer boundary, then
+// elliptic (Laplace) smoothing whose weight vanishes near the wall. Port side = mirrored starboard.
+#include "hullopt/grid/hull_grid.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <string>
+
+#include "surface_grid.hpp"
+
+namespace hullopt::grid {
+
+using nurbs::Point3;
+
+CellCounts cell_counts(GridLevel level) {
+  switch (level) {
+    case GridLevel::Coarse:
+      return {57, 34, 37};
+    case GridLevel::Medium:
+      return {80, 48, 52};
+    case GridLevel::Fine:
+      return {113, 68, 74};
+  }
+  return {};
+}
+
+CellCounts cell_counts(long cells) {
+  if (cells < 2000 || cells > 200000000L)
+    throw GridError("cell count " + std::to_string(cells) +
+                    " is out of range: use 2000 to 2e8 cells");
+  const CellCounts m = cell_counts(GridLevel::Medium);
+  const double f = std::cbrt(static_cast<double>(cells) / static_cast<double>(m.total()));
+  CellCounts c;
+  c.i = std::max(12, static_cast<int>(std::lround(m.i * f)));
+  c.j = std::max(8, 2 * static_cast<int>(std::lround(m.j * f / 2.0)));
+  c.k = std::max(8, static_cast<int>(std::lround(m.k * f)));
+  return c;
+}
+
+double first_cell_height(double lpp, double yplus, double reynolds) {
+  if (!(yplus > 0) || !(reynolds > 100.0) || !(lpp > 0))
+    throw GridError("first-cell height needs y+ > 0, Rn > 100 and Lpp > 0");
+  const double cf = 0.075 / std::pow(std::log10(reynolds) - 2.0, 2);
+  return lpp * yplus * std::sqrt(2.0 / cf) / reynolds;
+}
+
+namespace {
+
+constexpr double kSmoothReach = 20.0;  // normal-smoothing sweeps per surface spacing marched
+constexpr int kOuterSweeps = 200;      // Laplace sweeps evening out the outer points
+constexpr double kOuterReach = 0.15;   // marching distance (Lpp) that aims the outer points
+
+// Wall distances d_0 = 0 < d_1 = y1 < ... < d_n = total: geometric growth, capped at h_cap while
+// d < d_cap (propeller refinement); the ratio is found by bisection.
+std::vector<double> wall_distances(int cells, double y1, double total, double h_cap, double d_cap) {
+  auto build = [&](double r) {
+    std::vector<double> d(static_cast<std::size_t>(cells + 1), 0.0);
+    double h = y1;
+    for (int k = 1; k <= cells; ++k) {
+      d[static_cast<std::size_t>(k)] = d[static_cast<std::size_t>(k - 1)] + h;
+      h *= r;
+      if (d[static_cast<std::size_t>(k)] < d_cap) h = std::min(h, h_cap);
+    }
+    return d;
+  };
+  if (build(1.0).back() > total)
+    throw GridError("first-cell height too large for the number of wall-normal cells");
+  double lo = 1.0, hi = 3.0;
+  if (build(hi).back() < total)
+    throw GridError("too few wall-normal cells to reach the outer boundary");
+  for (int it = 0; it < 100; ++it) {
+    const double mid = 0.5 * (lo + hi);
+    (build(mid).back() < total ? lo : hi) = mid;
+  }
+  auto d = build(hi);
+  for (auto& v : d) v *= total / d.back();
+  return d;
+}
+
+}  // namespace
+
+HullGrid build_hull_grid_unchecked(const nurbs::HullSurface& hull, const GridSettings& st) {
+  if (!(hull.lpp > 0) || hull.patches.empty())
+    throw GridError("hull has no patches or no Lpp; load it in the ship frame first");
+  if (!hull.half_body)
+    throw GridError("the O-O grid needs a half-body hull (starboard patches, port mirrored)");
+  if (st.cells.i < 12 || st.cells.j < 8 || st.cells.j % 2 != 0 || st.cells.k < 8)
+    throw GridError("cells per direction must be at least 12 x 8 x 8 with an even girth count");
+  if (!(st.upstream > 0.3 && st.downstream > 0.3 && st.radius > 0.3))
+    throw GridError(
+        "outer boundary must lie at least 0.3 Lpp from the hull (upstream, downstream, radius)");
+  const double L = hull.lpp;
+  const int ni = st.cells.i + 1, nh = st.cells.j / 2 + 1, nj = st.cells.j + 1, nk = st.cells.k + 1;
+
+  const detail::HullProjector projector(hull);
+  std::optional<double> x_cluster;
+  if (st.propeller) x_cluster = st.propeller->x;
+  const detail::SurfaceGrid sg = detail::make_surface_grid(hull, projector, ni, nh, x_cluster);
+
+  // Outer boundary: half spheroid; stations spread by the keel-line arc length.
+  const double x_front = -st.upstream * L, x_back = L + st.downstream * L;
+  const double xc = 0.5 * (x_front + x_back), a = 0.5 * (x_back - x_front), b = st.radius * L;
+  std::vector<double> tau(static_cast<std::size_t>(ni), 0.0);
+  for (int i = 1; i < ni; ++i)
+    tau[static_cast<std::size_t>(i)] =
+        tau[static_cast<std::size_t>(i - 1)] + (sg.at(i, 0) - sg.at(i - 1, 0)).norm();
+  for (auto& t : tau) t /= tau.back();
+  const std::size_t nhalf = static_cast<std::size_t>(ni * nh);
+  std::vector<Point3> far(nhalf);
+  for (int i = 0; i < ni; ++i) {
+    const double t = tau[static_cast<std::size_t>(i)];
+    const double phi =
+        0.5 * std::numbers::pi * t + 0.5 * std::acos(std::clamp(1.0 - 2.0 * t, -1.0, 1.0));
+    for (int h = 0; h < nh; ++h) {
+      const double th = 0.5 * std::numbers::pi * h / (nh - 1);
+      Point3 f(xc - a * std::cos(phi), b * std::sin(phi) * std::sin(th),
+               -b * std::sin(phi) * std::cos(th));
+      if (h == 0) f.y() = 0.0;
+      if (h == nh - 1) f.z() = 0.0;
+      if (i == 0 || i == ni - 1) f.y() = f.z() = 0.0;
+      far[static_cast<std::size_t>(i + ni * h)] = f;
+    }
+  }
+  double d_min = std::numeric_limits<double>::infinity();
+  for (std::size_t n = 0; n < nhalf; ++n) d_min = std::min(d_min, (far[n] - sg.points[n]).norm());
+
+  const double y1 = first_cell_height(L, st.yplus, st.reynolds);
+  double h_cap = std::numeric_limits<double>::infinity(), d_cap = 0.0;
+  if (st.propeller) {
+    if (!(st.propeller->diameter > 0) || st.propeller->hub < 0 ||
+        st.propeller->hub >= st.propeller->diameter)
+      throw GridError("propeller disk needs diameter > 0 and 0 <= hub < diameter");
+    h_cap = st.propeller->diameter / 12.0;
+    d_cap = 1.5 * st.propeller->diameter;
+  }
+  const std::vector<double> d = wall_distances(nk - 1, y1, d_min, h_cap, d_cap);
+
+  // Median surface edge: the smoothing reach per unit marching distance.
+  std::vector<double> edges;
+  for (int i = 1; i + 1 < ni; ++i)
+    for (int h = 1; h < nh; ++h) edges.push_back((sg.at(i, h) - sg.at(i, h - 1)).norm());
+  std::nth_element(edges.begin(), edges.begin() + static_cast<long>(edges.size() / 2), edges.end());
+  const double h_surf = std::max(edges[edges.size() / 2], 1e-6 * L);
+
+  // Half grid (starboard): X[i + ni*(h + nh*k)].
+  std::vector<Point3> X(nhalf * static_cast<std::size_t>(nk));
+  auto at = [&](int i, int h, int k) -> Point3& {
+    return X[static_cast<std::size_t>(i + ni * (h + nh * k))];
+  };
+  std::vector<Point3> N = sg.normals, tmp(nhalf), march(nhalf);
+  for (std::size_t n = 0; n < nhalf; ++n) march[n] = sg.points[n];
+  auto constrain_normal = [&](int i, int h, Point3& n) {
+    if (i == 0)
+      n = Point3(-1, 0, 0);
+    else if (i == ni - 1)
+      n = Point3(1, 0, 0);
+    else {
+      if (h == 0) n.y() = 0.0;
+      if (h == nh - 1) n.z() = 0.0;
+      n.normalize();
+    }
+  };
+  for (int i = 0; i < ni; ++i)
+    for (int h = 0; h < nh; ++h) constrain_normal(i, h, N[static_cast<std::size_t>(i + ni * h)]);
+  auto smooth_normals = [&](int iterations) {
+    for (int it = 0; it < iterations; ++it) {
+      for (int i = 0; i < ni; ++i)
+        for (int h = 0; h < nh; ++h) {
+          const std::size_t n = static_cast<std::size_t>(i + ni * h);
+          Point3 s = N[n];
+          if (i > 0) s += N[n - 1];
+          if (i < ni - 1) s += N[n + 1];
+          if (h > 0) s += N[n - static_cast<std::size_t>(ni)];
+          if (h < nh - 1) s += N[n + static_cast<std::size_t>(ni)];
+          if (h == 0) {
+            Point3 m = N[n + static_cast<std::size_t>(ni)];
+            m.y() = -m.y();
+            s += m;
+          }
+          constrain_normal(i, h, s);
+          tmp[n] = s;
+        }
+      std::swap(N, tmp);
+    }
+  };
+  // Pass 1: march every wall point along the progressively smoothed normals.
+  std::vector<Point3> marched(nhalf * static_cast<std::size_t>(nk));
+  for (int k = 0; k < nk; ++k) {
+    const double dk = d[static_cast<std::size_t>(k)];
+    if (k > 0) {
+      const double dd = dk - d[static_cast<std::size_t>(k - 1)];
+      smooth_normals(static_cast<int>(std::min(200.0, std::floor(kSmoothReach * dd / h_surf))));
+      // Near the waterplane the marching direction loses its upward part (flared stems and
+      // bulb tops point up): ramped in over one surface spacing so the wall layers stay normal.
+      const double ramp = std::min(1.0, dk / h_surf);
+      const int m_wl = std::max(2, nh / 3);
+      for (int i = 0; i < ni; ++i)
+        for (int h = 0; h < nh; ++h) {
+          const std::size_t n = static_cast<std::size_t>(i + ni * h);
+          Point3 dir = N[n];
+          const double beta = std::clamp(1.5 - static_cast<double>(nh - 1 - h) / m_wl, 0.0, 1.0);
+          dir.z() -= ramp * beta * std::max(0.0, dir.z());
+          if (i > 0 && i < ni - 1) dir.normalize();
+          march[n] += dd * dir;
+        }
+    }
+    std::copy(march.begin(), march.end(),
+              marched.begin() + static_cast<long>(nhalf * static_cast<std::size_t>(k)));
+  }
+  // Outer points: the marched point at kOuterReach Lpp, projected onto the spheroid from the
+  // nearest point of a spine on the axis between the caps (radial amidships, fanned at the ends).
+  int k_q = nk - 1;
+  for (int k = 0; k < nk; ++k)
+    if (d[static_cast<std::size_t>(k)] >= kOuterReach * L) {
+      k_q = k;
+      break;
+    }
+  const double spine0 = sg.x_bow_cap, spine1 = sg.x_stern_cap;
+  for (std::size_t n = 0; n < nhalf; ++n) {
+    const Point3 q = marched[n + nhalf * static_cast<std::size_t>(k_q)];
+    const Point3 c(std::clamp(q.x(), spine0, spine1), 0.0, 0.0);
+    Point3 u = q - c;
+    if (u.norm() < 1e-12 * L) u = sg.normals[n];
+    u.normalize();
+    // ((c + t u - xc)_x / a)^2 + ((t u)_yz / b)^2 = 1, positive root.
+    const double A = u.x() * u.x() / (a * a) + (u.y() * u.y() + u.z() * u.z()) / (b * b);
+    const double B = 2.0 * (c.x() - xc) * u.x() / (a * a);
+    const double C = (c.x() - xc) * (c.x() - xc) / (a * a) - 1.0;
+    const double t = (-B + std::sqrt(B * B - 4 * A * C)) / (2 * A);
+    far[n] = c + t * u;
+  }
+  for (int i = 0; i < ni; ++i)
+    for (int h = 0; h < nh; ++h) {
+      Point3& f = far[static_cast<std::size_t>(i + ni * h)];
+      if (h == 0) f.y() = 0.0;
+      if (h == nh - 1) f.z() = 0.0;
+      if (i == 0 || i == ni - 1) f.y() = f.z() = 0.0;
+    }
+  // Even out the outer points: Laplace sweeps on the spheroid (re-projected radially from the
+  // spheroid centre), poles and the two symmetry rows kept on their planes.
+  auto onto_spheroid = [&](Point3 p) {
+    const Point3 r(p.x() - xc, p.y(), p.z());
+    const double scale =
+        1.0 / std::sqrt(r.x() * r.x() / (a * a) + (r.y() * r.y() + r.z() * r.z()) / (b * b));
+    return Point3(xc + scale * r.x(), scale * r.y(), scale * r.z());
+  };
+  for (int it = 0; it < kOuterSweeps; ++it) {
+    std::vector<Point3> f2 = far;
+    for (int i = 1; i + 1 < ni; ++i)
+      for (int h = 0; h < nh; ++h) {
+        const std::size_t n = static_cast<std::size_t>(i + ni * h);
+        Point3 hm =
+            h > 0 ? far[n - static_cast<std::size_t>(ni)] : far[n + static_cast<std::size_t>(ni)];
+        if (h == 0) hm.y() = -hm.y();
+        const Point3 hp = h + 1 < nh ? far[n + static_cast<std::size_t>(ni)]
+                                     : far[n - static_cast<std::size_t>(ni)];
+        Point3 avg = 0.25 * (far[n - 1] + far[n + 1] + hm + hp);
+        if (h + 1 == nh) avg.z() = 0.0;
+        Point3 p = onto_spheroid(far[n] + 0.5 * (avg - far[n]));
+        if (h == 0) p.y() = 0.0;
+        if (h + 1 == nh) p.z() = 0.0;
+        f2[n] = p;
+      }
+    far.swap(f2);
+  }
+  // Pass 2: blend the marched lines into straight lines to the outer points.
+  for (int k = 0; k < nk; ++k) {
+    const double dk = d[static_cast<std::size_t>(k)];
+    const double s = dk / d_min;
+    const double tb = std::clamp((s - 0.01) / 0.4, 0.0, 1.0);
+    const double w = tb * tb * (3.0 - 2.0 * tb);  // smoothstep: no kink where blending starts
+    for (int i = 0; i < ni; ++i)
+      for (int h = 0; h < nh; ++h) {
+        const std::size_t n = static_cast<std::size_t>(i + ni * h);
+        const Point3 line = sg.points[n] + s * (far[n] - sg.points[n]);
+        Point3 p = (1.0 - w) * marched[n + nhalf * static_cast<std::size_t>(k)] + w * line;
+        if (h == 0) p.y() = 0.0;
+        if (h == nh - 1) p.z() = 0.0;
+        p.z() = std::min(p.z(), 0.0);
+        if (i == 0 || i == ni - 1) p.y() = p.z() = 0.0;
+        at(i, h, k) = p;
+      }
+  }
+
+  // Elliptic smoothing: Laplace in index space, weight 0 within 2 % of the radius of the wall.
+  const std::vector<Point3> algebraic = X;
+  for (int it = 0; it < st.smoothing_iterations; ++it) {
+    for (int k = 1; k < nk - 1; ++k) {
+      const double s = d[static_cast<std::size_t>(k)] / d_min;
+      const double w = s <= 0.05 ? 0.0 : 0.6 * std::min(1.0, (s - 0.05) / 0.2);
+      if (w == 0.0) continue;
+      for (int h = 0; h < nh; ++h)
+        for (int i = 1; i < ni - 1; ++i) {
+          Point3 hm = h > 0 ? at(i, h - 1, k) : at(i, 1, k);
+          if (h == 0) hm.y() = -hm.y();
+          const Point3 hp = h < nh - 1 ? at(i, h + 1, k) : at(i, h - 1, k);
+          Point3 avg =
+              (at(i - 1, h, k) + at(i + 1, h, k) + hm + hp + at(i, h, k - 1) + at(i, h, k + 1)) /
+              6.0;
+          if (h == nh - 1) avg.z() = 0.0;  // slide in the symmetry plane
+          Point3& p = at(i, h, k);
+          p += w * (avg - p);
+          if (h == 0) p.y() = 0.0;
+          if (h == nh - 1) p.z() = 0.0;
+        }
+    }
+  }
+
+  // Full grid: j = 0 port waterline ... j = nh - 1 keel ... j = nj - 1 starboard waterline.
+  auto assemble = [&](const std::vector<Point3>& half) {
+    StructuredGrid g;
+    g.ni = ni;
+    g.nj = nj;
+    g.nk = nk;
+    g.lpp = L;
+    g.points.resize(static_cast<std::size_t>(ni) * nj * nk);
+    for (int k = 0; k < nk; ++k)
+      for (int j = 0; j < nj; ++j)
+        for (int i = 0; i < ni; ++i) {
+          const int h = j >= nh - 1 ? j - (nh - 1) : (nh - 1) - j;
+          Point3 p = half[static_cast<std::size_t>(i + ni * (h + nh * k))];
+          if (j < nh - 1) p.y() = -p.y();
+          g.point(i, j, k) = p;
+        }
+    g.fill_tags(Side::IMin, Boundary::Polar);
+    g.fill_tags(Side::IMax, Boundary::Polar);
+    g.fill_tags(Side::JMin, Boundary::Symmetry);
+    g.fill_tags(Side::JMax, Boundary::Symmetry);
+    g.fill_tags(Side::KMin, Boundary::Wall);
+    g.fill_tags(Side::KMax, Boundary::FarField);
+    return g;
+  };
+  HullGrid out;
+  out.grid = assemble(X);
+  out.report = assess_quality(out.grid, st.limits);
+  if (!out.report.passed) {  // smoothing must never cost validity: fall back to the algebraic grid
+    StructuredGrid alg = assemble(algebraic);
+    QualityReport r = assess_quality(alg, st.limits);
+    if (r.passed || r.negative_cells < out.report.negative_cells) {
+      out.grid = std::move(alg);
+      out.report = r;
+    }
+  }
+  if (st.propeller) {
+    const auto& pd = *st.propeller;
+    std::size_t n = 0;
+    for (int k = 0; k + 1 < nk; ++k)
+      for (int j = 0; j + 1 < nj; ++j)
+        for (int i = 0; i + 1 < ni; ++i) {
+          Point3 c = Point3::Zero();
+          for (int dk = 0; dk < 2; ++dk)
+            for (int dj = 0; dj < 2; ++dj)
+              for (int di = 0; di < 2; ++di) c += out.grid.point(i + di, j + dj, k + dk);
+          c /= 8.0;
+          const double r = std::hypot(c.y(), c.z() - pd.z);
+          if (std::abs(c.x() - pd.x) < 0.1 * pd.diameter && r < 0.5 * pd.diameter &&
+              r > 0.5 * pd.hub)
+            ++n;
+        }
+    out.report.propeller_disk_cells = n;
+  }
+  char buf[256];
+  std::snprintf(buf, sizeof buf,
+                "hullopt O-O grid of %s: %dx%dx%d cells, y+ %.3g at Rn %.4g (y1 = %.4g m), caps at "
+                "x/Lpp %.4f and %.4f",
+                hull.name.c_str(), st.cells.i, st.cells.j, st.cells.k, st.yplus, st.reynolds, y1,
+                sg.x_bow_cap / L, sg.x_stern_cap / L);
+  out.grid.description = buf;
+  return out;
+}
+
+HullGrid generate_hull_grid(const nurbs::HullSurface& hull, const GridSettings& settings) {
+  HullGrid out = build_hull_grid_unchecked(hull, settings);
+  require_passed(out.report);
+  return out;
+}
+
+}  // namespace hullopt::grid

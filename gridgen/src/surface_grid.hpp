@@ -1,0 +1,61 @@
+#pragma once
+// Internal: the surface grid of the O-O hull grid (starboard half; port is its mirror).
+
+#include <optional>
+#include <vector>
+
+#include "hullopt/nurbs/hull.hpp"
+
+namespace hullopt::grid::detail {
+
+using nurbs::Point2;
+using nurbs::Point3;
+
+/// Closest points on the trimmed patches of a hull.
+class HullProjector {
+ public:
+  explicit HullProjector(const nurbs::HullSurface& hull);
+  struct Hit {
+    Point3 point, normal;  // normal: unit, out of the hull
+    int patch = -1;
+    double u = 0.0, v = 0.0;
+  };
+  /// Closest point in the used (trimmed) region of any patch.
+  [[nodiscard]] Hit project(const Point3& q) const;
+  /// Closest point on the curve hull ∩ {coordinate axis = 0} (axis 1: centreplane y = 0, axis 2:
+  /// waterplane z = 0), or on the point hull ∩ {y = 0, z = 0} when both flags are set.
+  [[nodiscard]] Hit project_constrained(const Point3& q, bool y0, bool z0) const;
+  [[nodiscard]] Point3 normal(int patch, double u, double v) const;
+
+ private:
+  const nurbs::HullSurface* hull_;
+  std::vector<std::vector<nurbs::TrimPolygon>> trims_;
+  struct Sample {
+    Point3 p;
+    int patch;
+    double u, v;
+  };
+  std::vector<Sample> samples_;
+  [[nodiscard]] bool newton(const Point3& q, int patch, double& u, double& v) const;
+  [[nodiscard]] bool newton_constrained(const Point3& q, int patch, double& u, double& v, bool y0,
+                                        bool z0) const;
+  [[nodiscard]] std::vector<int> nearest_samples(const Point3& q) const;
+};
+
+struct SurfaceGrid {
+  int ni = 0;  ///< stations, bow pole (i = 0) to stern pole (i = ni - 1)
+  int nh = 0;  ///< points on the half girth, keel (h = 0, y = 0) to waterline (h = nh - 1, z = 0)
+  std::vector<Point3> points;      ///< index i + ni * h
+  std::vector<Point3> normals;     ///< unit, out of the hull (poles: along -x / +x)
+  int bow_cap = 0, stern_cap = 0;  ///< stations in the polar caps
+  double x_bow_cap = 0.0, x_stern_cap = 0.0;
+  [[nodiscard]] const Point3& at(int i, int h) const {
+    return points[static_cast<std::size_t>(i + ni * h)];
+  }
+};
+
+/// ni stations, nh half-girth points; stations cluster toward x_cluster (propeller) when given.
+SurfaceGrid make_surface_grid(const nurbs::HullSurface& hull, const HullProjector& projector,
+                              int ni, int nh, std::optional<double> x_cluster);
+
+}  // namespace hullopt::grid::detail

@@ -1,0 +1,3 @@
+# Grid generator: quality gate, first-cell height, writers, surface grid on the NURBS.
+hullopt_test(test_gridgen SOURCES test_gridgen.cpp LIBS hullopt::gridgen LABELS gridgen)
+target_include_directories(test_gridgen PRIVATE ${PROJECT_SOURCE_DIR}/gridgen/src)

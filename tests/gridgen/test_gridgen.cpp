@@ -1,0 +1,233 @@
+// Grid generator: first-cell height against its closed form, cell volumes and the quality gate on
+// hand-made grids, surface points on the NURBS, the gate on generated parents and blends, writers.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "hullopt/grid/hull_grid.hpp"
+#include "hullopt/grid/writers.hpp"
+#include "hullopt/nurbs/blend.hpp"
+#include "hullopt/nurbs/evaluate.hpp"
+#include "hullopt/nurbs/generate.hpp"
+#include "hullopt/nurbs/project.hpp"
+#include "surface_grid.hpp"
+
+using namespace hullopt;
+using grid::Boundary;
+using grid::Side;
+
+namespace {
+
+// A box grid [0,1]^3 with n points per direction, right-handed.
+grid::StructuredGrid box(int n) {
+  grid::StructuredGrid g;
+  g.ni = g.nj = g.nk = n;
+  g.points.resize(static_cast<std::size_t>(n * n * n));
+  for (int k = 0; k < n; ++k)
+    for (int j = 0; j < n; ++j)
+      for (int i = 0; i < n; ++i) g.point(i, j, k) = Eigen::Vector3d(i, j, k) / (n - 1);
+  for (int s = 0; s < 6; ++s) g.fill_tags(static_cast<Side>(s), Boundary::FarField);
+  g.fill_tags(Side::KMin, Boundary::Wall);
+  return g;
+}
+
+const nurbs::HullSurface& parent(double stern) {
+  static nurbs::HullSurface v = [] {
+    nurbs::TankerParameters p;
+    p.stern = 0.0;
+    return nurbs::generate_tanker(p);
+  }();
+  static nurbs::HullSurface u = [] {
+    nurbs::TankerParameters p;
+    p.stern = 1.0;
+    return nurbs::generate_tanker(p);
+  }();
+  return stern < 0.5 ? v : u;
+}
+
+grid::GridSettings coarse() {
+  grid::GridSettings s;
+  s.cells = grid::cell_counts(grid::GridLevel::Coarse);
+  return s;
+}
+
+}  // namespace
+
+TEST(FirstCellHeight, MatchesIttcFlatPlateEstimate) {
+  // physics.md §3: ITTC-1957 C_F(3.11e6) = 3.7156e-3, so y1/L = sqrt(2/C_F)/Rn for y+ = 1.
+  const double expected = std::sqrt(2.0 / 3.7156e-3) / 3.11e6;
+  EXPECT_NEAR(grid::first_cell_height(1.0, 1.0, 3.11e6) / expected, 1.0, 1e-4);
+  EXPECT_NEAR(grid::first_cell_height(4.0, 2.0, 3.11e6), 8.0 * expected, 1e-4 * expected);
+  EXPECT_THROW(grid::first_cell_height(1.0, -1.0, 3.11e6), grid::GridError);
+}
+
+TEST(CellCounts, LevelsRefineBySqrtTwoPerDirection) {
+  const auto c = grid::cell_counts(grid::GridLevel::Coarse),
+             m = grid::cell_counts(grid::GridLevel::Medium),
+             f = grid::cell_counts(grid::GridLevel::Fine);
+  EXPECT_NEAR(m.total(), 200000, 2000);
+  for (const auto& [a, b] : {std::pair{c, m}, std::pair{m, f}}) {
+    EXPECT_NEAR(static_cast<double>(b.i) / a.i, std::sqrt(2.0), 0.02);
+    EXPECT_NEAR(static_cast<double>(b.j) / a.j, std::sqrt(2.0), 0.03);
+    EXPECT_NEAR(static_cast<double>(b.k) / a.k, std::sqrt(2.0), 0.02);
+    EXPECT_EQ(a.j % 2, 0);
+  }
+  const auto n = grid::cell_counts(50000L);
+  EXPECT_NEAR(static_cast<double>(n.total()), 50000.0, 3000.0);
+  EXPECT_THROW(grid::cell_counts(10L), grid::GridError);
+}
+
+TEST(Quality, UnitBoxIsPerfectAndVolumesSumToOne) {
+  const auto g = box(5);
+  const auto r = grid::assess_quality(g);
+  EXPECT_TRUE(r.passed);
+  EXPECT_NEAR(r.min_jacobian, 1.0, 1e-12);
+  EXPECT_NEAR(r.max_wall_angle_deg, 0.0, 1e-9);
+  EXPECT_NEAR(r.max_expansion_ratio, 1.0, 1e-12);
+  double v = 0.0;
+  for (int k = 0; k < 4; ++k)
+    for (int j = 0; j < 4; ++j)
+      for (int i = 0; i < 4; ++i) v += grid::cell_volume(g, i, j, k);
+  EXPECT_NEAR(v, 1.0, 1e-12);
+}
+
+TEST(Quality, WedgeCellAtAPolarLineHasTheRightVolume) {
+  // Collapse the i = 0 face of a unit cube onto the line y = 0.5 (a polar line): a prism of
+  // volume 1/2 that must count as valid (its degenerate corners are skipped).
+  auto g = box(2);
+  for (int k = 0; k < 2; ++k)
+    for (int j = 0; j < 2; ++j) g.point(0, j, k).y() = 0.5;
+  EXPECT_NEAR(grid::cell_volume(g, 0, 0, 0), 0.5, 1e-12);
+  const auto r = grid::assess_quality(g);
+  EXPECT_EQ(r.polar_cells, 1u);
+  EXPECT_EQ(r.negative_cells, 0u);
+  EXPECT_GT(r.min_jacobian, 0.0);
+}
+
+TEST(Quality, DetectsADeliberatelyFoldedGridAndNamesTheCell) {
+  auto g = box(5);
+  g.point(2, 2, 2).x() = 0.9;  // pushed past its i+1 neighbour: the cells around it fold
+  const auto r = grid::assess_quality(g);
+  EXPECT_FALSE(r.passed);
+  EXPECT_GT(r.negative_cells, 0u);
+  ASSERT_FALSE(r.failures.empty());
+  EXPECT_NE(r.failures.front().find("cell (i "), std::string::npos);
+  try {
+    grid::require_passed(r);
+    FAIL() << "a failing grid must throw";
+  } catch (const grid::GridError& e) {
+    EXPECT_NE(std::string(e.what()).find("non-positive cells"), std::string::npos);
+  }
+  const auto j = grid::to_json(r);
+  for (const char* key :
+       {"cells", "min_jacobian", "max_wall_angle_deg", "max_expansion_ratio", "passed"})
+    EXPECT_TRUE(j.contains(key)) << key;
+  EXPECT_FALSE(j["passed"].get<bool>());
+}
+
+TEST(Quality, DetectsAFoldedWallFace) {
+  auto g = box(4);
+  for (int j = 0; j < 4; ++j)
+    for (int i = 0; i < 4; ++i) g.point(i, j, 1).z() = -0.2;  // first layer inside the wall
+  const auto r = grid::assess_quality(g);
+  EXPECT_FALSE(r.passed);
+  EXPECT_GT(r.folded_faces, 0u);
+}
+
+TEST(SurfaceGrid, PointsLieOnTheNurbsWithinOneMillionthLpp) {
+  const auto& hull = parent(0.0);
+  const grid::detail::HullProjector projector(hull);
+  const auto sg = grid::detail::make_surface_grid(hull, projector, 41, 12, std::nullopt);
+  double worst = 0.0;
+  for (const auto& p : sg.points) {
+    // Distance by the kernel's own global projection (independent of the grid's projector).
+    double d = std::numeric_limits<double>::infinity();
+    for (const auto& patch : hull.patches)
+      d = std::min(d, nurbs::project(patch.surface, p).distance);
+    worst = std::max(worst, d);
+    EXPECT_LE(p.z(), 1e-12);
+    EXPECT_GE(p.y(), -1e-12);
+  }
+  EXPECT_LT(worst, 1e-6 * hull.lpp);
+  // Keel line on the centreplane, waterline row on the waterplane, poles on the axis.
+  for (int i = 0; i < sg.ni; ++i) {
+    EXPECT_EQ(sg.at(i, 0).y(), 0.0);
+    EXPECT_EQ(sg.at(i, sg.nh - 1).z(), 0.0);
+  }
+  for (int h = 0; h < sg.nh; ++h) {
+    EXPECT_EQ(sg.at(0, h), sg.at(0, 0));
+    EXPECT_EQ(sg.at(sg.ni - 1, h), sg.at(sg.ni - 1, 0));
+  }
+}
+
+class Parents : public ::testing::TestWithParam<double> {};
+
+TEST_P(Parents, CoarseGridPassesTheGateWithTheContractTags) {
+  const auto out = grid::generate_hull_grid(parent(GetParam()), coarse());
+  const auto& g = out.grid;
+  EXPECT_TRUE(out.report.passed);
+  EXPECT_GT(out.report.min_jacobian, 0.0);
+  EXPECT_GT(out.report.polar_cells, 0u);
+  EXPECT_LT(out.report.mean_wall_angle_deg, 1.0);
+  EXPECT_EQ(g.cell_count(), static_cast<std::size_t>(coarse().cells.total()));
+  EXPECT_EQ(g.tag(Side::KMin, 3, 3), Boundary::Wall);
+  EXPECT_EQ(g.tag(Side::KMax, 3, 3), Boundary::FarField);
+  EXPECT_EQ(g.tag(Side::JMin, 3, 3), Boundary::Symmetry);
+  EXPECT_EQ(g.tag(Side::IMin, 3, 3), Boundary::Polar);
+  // First-cell height: the k = 1 points sit y1 off the wall.
+  const double y1 = grid::first_cell_height(g.lpp, 1.0, 3.11e6);
+  EXPECT_NEAR(out.report.first_cell_height / y1, 1.0, 0.02);
+  // Symmetry rows on z = 0, port the mirror of starboard, polar lines on the x axis.
+  for (int k = 0; k < g.nk; k += 5)
+    for (int i = 0; i < g.ni; i += 7) {
+      EXPECT_EQ(g.point(i, 0, k).z(), 0.0);
+      EXPECT_EQ(g.point(i, g.nj - 1, k).z(), 0.0);
+      EXPECT_EQ(g.point(i, 3, k).y(), -g.point(i, g.nj - 4, k).y());
+    }
+  for (int k = 0; k < g.nk; ++k) EXPECT_EQ(g.point(0, 5, k), g.point(0, 9, k));
+}
+
+INSTANTIATE_TEST_SUITE_P(VAndU, Parents, ::testing::Values(0.0, 1.0));
+
+TEST(Robustness, BlendsBetweenTheParentsPassTheGate) {
+  // T over [0, 1] by Eq. 11 (the Lackenby dCp/dLp part of the box is not in the nurbs layer yet).
+  for (double t : {0.25, 0.5, 0.75}) {
+    SCOPED_TRACE(t);
+    const auto hull = nurbs::blend(parent(0.0), parent(1.0), t);
+    EXPECT_NO_THROW((void)grid::generate_hull_grid(hull, coarse()));
+  }
+}
+
+TEST(Writers, Plot3dRoundTripsThePoints) {
+  const auto g = box(4);
+  const auto file = std::filesystem::temp_directory_path() / "hullopt_test_grid.xyz";
+  grid::write_plot3d(g, file);
+  const auto back = grid::read_plot3d(file);
+  ASSERT_EQ(back.point_count(), g.point_count());
+  for (std::size_t n = 0; n < g.point_count(); ++n) EXPECT_EQ(back.points[n], g.points[n]);
+  std::filesystem::remove(file);
+}
+
+TEST(Writers, VtsHasTheExtentAndEveryPoint) {
+  const auto g = box(3);
+  const auto file = std::filesystem::temp_directory_path() / "hullopt_test_grid.vts";
+  grid::write_vts(g, file);
+  std::ifstream in(file);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  const std::string text = ss.str();
+  EXPECT_NE(text.find("WholeExtent=\"0 2 0 2 0 2\""), std::string::npos);
+  const std::string tag = "NumberOfComponents=\"3\" format=\"ascii\">\n";
+  const auto at = text.find(tag);
+  ASSERT_NE(at, std::string::npos);
+  std::istringstream pts(text.substr(at + tag.size()));
+  int count = 0;
+  double x, y, z;
+  while (pts >> x >> y >> z) ++count;
+  EXPECT_EQ(count, 27);
+  std::filesystem::remove(file);
+}
