@@ -1,8 +1,9 @@
 // hullopt selfprop GRID|HULL.igs --rn RN …: the self-propulsion simulator (docs/selfprop.md).
 // A hull file is gridded with gridgen (the hull options are those of `hullopt hull`); a grid file
-// is a Plot3D .xyz as `hullopt grid` writes it, taken with the hull O–O tags of gridgen (i ends
-// polar, j ends symmetry, k = 0 wall, k = max far field). Writes OUTDIR/selfprop.json, the
-// disk-plane fields disk.csv / disk.vtk and the flow field flow.vts.
+// is a .vts with boundary tags (rans::read_grid_vts, as `hullopt rans` reads) or a Plot3D .xyz,
+// which has no tags and is taken with the hull O–O tags of gridgen (i ends polar, j ends symmetry,
+// k = 0 wall, k = max far field). Writes OUTDIR/selfprop.json, the disk-plane fields disk.csv /
+// disk.vtk and the flow field flow.vts.
 #include <algorithm>
 #include <filesystem>
 #include <fstream>
@@ -21,6 +22,7 @@
 #include "hullopt/selfprop/self_propulsion.hpp"
 #if defined(HULLOPT_SELFPROP_HAVE_RANS)
 #include "hullopt/rans/solver.hpp"
+#include "hullopt/rans/vts.hpp"
 #include "hullopt/selfprop/rans_flow.hpp"
 #endif
 
@@ -95,6 +97,14 @@ void run(const Options& o) {
     } catch (const std::exception& e) {
       throw UserError(std::string("selfprop: the hull could not be gridded: ") + e.what());
     }
+  } else if (input.extension() == ".vts") {
+    try {
+      grid = rans::read_grid_vts(input);
+    } catch (const std::exception& e) {
+      throw UserError("selfprop: " + o.input + ": " + e.what());
+    }
+    if (o.hull.lpp) grid.lpp = *o.hull.lpp;
+    draft = keel_depth(grid);
   } else {
     try {
       grid = grid::read_plot3d(input);
@@ -170,7 +180,8 @@ void add_selfprop_commands(CLI::App& app) {
   auto o = std::make_shared<Options>();
   auto* cmd = app.add_subcommand(
       "selfprop", "Self-propulsion point: RANS + body-force propeller, 1-t, 1-w_T, eta, DHP");
-  cmd->add_option("INPUT", o->input, "Hull (.igs, gridded with gridgen) or grid (Plot3D .xyz)")
+  cmd->add_option("INPUT", o->input,
+                  "Hull (.igs, gridded with gridgen) or grid (.vts with tags, or Plot3D .xyz)")
       ->required();
   cmd->add_option("--rn", o->rn, "Model Reynolds number U Lpp / nu")->required();
   cmd->add_option("--propeller", o->propeller,
