@@ -7,7 +7,7 @@ add_dependencies(test_hull_cli hullopt)
 if(TARGET hullopt_study AND TARGET hullopt_optimizer AND TARGET hullopt_zigzag)
   hullopt_test(test_study SOURCES test_study.cpp LIBS hullopt::study LABELS app study)
   # Runs real studies (a kill -9 and resume among them): about 45 s in Release on 2 cores.
-  hullopt_test(test_study_cli SOURCES test_study_cli.cpp LIBS hullopt::optimizer nlohmann_json::nlohmann_json
+  hullopt_test(test_study_cli SOURCES test_study_cli.cpp LIBS hullopt::study nlohmann_json::nlohmann_json
                LABELS app study slow)
   add_dependencies(test_study_cli hullopt)
 endif()

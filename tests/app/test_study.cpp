@@ -4,6 +4,8 @@
 
 #include <cmath>
 #include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
 #include <string>
 
 #include "hullopt/study/config.hpp"
@@ -240,4 +242,42 @@ TEST(StudyPipeline, MissingStagesAreNamedSeamsNotNumbers) {
           << e.what();
     }
   }
+}
+
+// The CFD stages on a deliberately tiny grid and few iterations: this checks the wiring (each
+// stage runs, writes its artifacts and hands on consistent values), not the physics, which the
+// gridgen, rans and selfprop tests check.
+TEST(StudyPipeline, CfdStagesRunOnATinyGridWhenTheyAreInTheBuild) {
+  if (st::stage_unavailable("towed")) GTEST_SKIP() << *st::stage_unavailable("towed");
+  const auto c =
+      st::parse_study(two_parents() +
+                          "[design]\ndCp = 0.0\ndLp = 0.0\n"
+                          "[grid]\nlevel = \"coarse\"\nni = 24\nnj = 12\nnk = 12\ny_plus = 30.0\n"
+                          "[rans]\nmax_iterations = 40\n"
+                          "[objectives]\nminimize = [\"RT_tow\", \"OSA\"]\n",
+                      kFile);
+  const st::Parents p = st::load_parents(c);
+  const fs::path dir = fs::temp_directory_path() / "hullopt_test_study_cfd";
+  const st::Pipeline pipe(c, p);
+  const auto r = pipe.evaluate({0.0, 0.0, 0.0}, dir);
+  ASSERT_TRUE(fs::exists(dir / "result.json"));
+  if (r.status == "failed") {
+    // A tiny grid may fail its gate or diverge: then the failure names its stage.
+    EXPECT_TRUE(r.failed_stage == "grid" || r.failed_stage == "towed") << r.reason;
+    EXPECT_FALSE(r.reason.empty());
+  } else {
+    ASSERT_EQ(r.status, "ok") << r.reason;
+    EXPECT_TRUE(fs::exists(dir / "grid.json"));
+    EXPECT_TRUE(fs::exists(dir / "forces.json"));
+    // R_T = C_T ½ ρ U² S0 with U = Rn ν / Lpp (identity between the stage's outputs).
+    const double u = c.condition.reynolds * c.condition.nu / p.hulls[0].lpp;
+    std::ifstream in(dir / "forces.json");
+    const auto f = nlohmann::json::parse(in);
+    EXPECT_NEAR(r.computed.at("RT_tow"),
+                f.at("ct").get<double>() * 0.5 * c.condition.rho * u * u * f.at("s0").get<double>(),
+                1e-12 * std::abs(r.computed.at("RT_tow")));
+    EXPECT_TRUE(std::isfinite(r.computed.at("1-wn")));
+    EXPECT_EQ(r.objectives[0], r.corrected.at("RT_tow"));
+  }
+  fs::remove_all(dir);
 }

@@ -18,6 +18,7 @@
 #include <thread>
 
 #include "hullopt/optimizer/study_db.hpp"
+#include "hullopt/study/pipeline.hpp"
 
 namespace fs = std::filesystem;
 using json = nlohmann::json;
@@ -216,17 +217,55 @@ TEST(StudyCli, ReportPickAndExport) {
 
 TEST(StudyCli, StudiesNeedingAStageThisBuildLacksAreRefusedUpFront) {
   const fs::path dir = fresh("stage");
+  const auto bad = run("study run " + write_study(dir, "bad", "workers = 0\n").string());
+  EXPECT_EQ(bad.code, 2);
+  EXPECT_NE(bad.err.find("optimizer.workers"), std::string::npos) << bad.err;
+  EXPECT_NE(bad.err.find("bad.toml:"), std::string::npos) << bad.err;
+  if (!hullopt::study::stage_unavailable("towed")) GTEST_SKIP() << "this build has the CFD stages";
   const fs::path f = dir / "dhp.toml";
   std::ofstream(f) << "[[parents]]\nfile = \"" << hull("tanker_v.igs")
                    << "\"\n[[parents]]\nfile = \"" << hull("tanker_u.igs")
                    << "\"\n[design]\ndCp = 0.0\ndLp = 0.0\n";
   const auto r = run("study run " + f.string());
-  if (r.code == 2) {
+  EXPECT_EQ(r.code, 2);
+  {
     EXPECT_NE(r.err.find("not available in this build"), std::string::npos) << r.err;
     EXPECT_FALSE(fs::exists(dir / "out-dhp" / "study.sqlite"));
   }
-  const auto bad = run("study run " + write_study(dir, "bad", "workers = 0\n").string());
-  EXPECT_EQ(bad.code, 2);
-  EXPECT_NE(bad.err.find("optimizer.workers"), std::string::npos) << bad.err;
-  EXPECT_NE(bad.err.find("bad.toml:"), std::string::npos) << bad.err;
+}
+
+// SQP verifies a single-objective optimum (paper §5.1): the smallest wetted surface over T with
+// ∇/∇_ref >= 0.998. Checked independently of SQP: the design found is feasible and no worse than
+// its neighbours T ± 0.02 (a local minimum, or the bound is active there).
+TEST(StudyCli, SqpFindsTheConstrainedSingleObjectiveOptimum) {
+  const fs::path dir = fresh("sqp");
+  const fs::path f = dir / "sqp.toml";
+  std::ofstream(f) << "[[parents]]\nname = \"V\"\nfile = \"" << hull("tanker_v.igs")
+                   << "\"\n[[parents]]\nname = \"U\"\nfile = \"" << hull("tanker_u.igs")
+                   << "\"\n[design]\ndCp = 0.0\ndLp = 0.0\n"
+                   << "[objectives]\nminimize = [\"wetted_surface\"]\n"
+                   << "[optimizer]\nalgorithm = \"sqp\"\nx0 = [0.5]\nfd_step = "
+                      "1e-4\nmax_evaluations = 40\nworkers = 2\n";
+  const auto r = run("study run " + f.string() + " --json");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const json s = summary_of(r.out);
+  EXPECT_LE(s.at("best").at("cv").get<double>(), 1e-9);
+  const double t = s.at("best").at("x")[0].get<double>();
+  namespace st = hullopt::study;
+  const auto c = st::load_study(f);
+  const st::Parents p = st::load_parents(c);
+  auto measure = [&](double tt) {
+    const auto h = hullopt::nurbs::hydrostatics(st::modify_stage(p, c.design, {tt, 0.0, 0.0}));
+    return std::pair{h.wetted_surface, h.volume / p.hydrostatics[0].volume};
+  };
+  const auto [s0, ratio] = measure(t);
+  EXPECT_GE(ratio, 0.998 - 1e-9);
+  EXPECT_NEAR(s0, s.at("best").at("f").get<double>(), 1e-12 * s0);
+  for (double dt : {-0.02, 0.02}) {
+    if (t + dt < 0.0 || t + dt > 1.0) continue;
+    const auto [s1, ratio1] = measure(t + dt);
+    if (ratio1 >= 0.998) {
+      EXPECT_LE(s0, s1) << "T = " << t + dt << " is better than the optimum T = " << t;
+    }
+  }
 }

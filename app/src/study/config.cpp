@@ -309,18 +309,17 @@ StudyConfig parse_study(const std::string& text, const fs::path& file) {
   {
     Section s(sub(root, "propeller"), "propeller", file);
     auto& p = c.propeller;
-    s.text("model", p.model, {"wageningen-b", "kp505", "table"});
+    s.text("model", p.model, {"wageningen-b", "table"});
     s.path("table", p.table);
     if (p.model == "table" && p.table.empty())
       s.fail(nullptr, "table", "model = \"table\" needs table = \"OPEN_WATER.csv\" (J, KT, KQ)");
     s.number("diameter", p.diameter, 0.0);
-    s.number("pitch_ratio", p.pitch_ratio, 0.3, 2.0);
-    s.number("area_ratio", p.area_ratio, 0.2, 1.2);
+    s.number("pitch_ratio", p.pitch_ratio, 0.5, 1.4);
+    s.number("area_ratio", p.area_ratio, 0.3, 1.05);
     s.integer("blades", p.blades, 2, 7);
     s.number("hub_ratio", p.hub_ratio, 0.0, 0.5);
     s.number("x", p.x, 0.5, 1.2);
     s.number("z", p.z);
-    s.number("thickness", p.thickness, 0.0);
     s.finish();
   }
   {
@@ -332,7 +331,7 @@ StudyConfig parse_study(const std::string& text, const fs::path& file) {
     s.integer("nk", g.nk, 0, 2000);
     s.number("y_plus", g.y_plus, 0.0, 300.0, true);
     s.number("far_field", g.far_field, 0.5, 20.0);
-    s.number("min_quality", g.min_quality, 0.0, 1.0);
+    s.number("min_quality", g.min_quality, -1.0, 1.0);
     s.finish();
   }
   {
@@ -528,8 +527,7 @@ std::string result_defining_json(const StudyConfig& c) {
                     {"blades", p.blades},
                     {"hub_ratio", p.hub_ratio},
                     {"x", p.x},
-                    {"z", p.z},
-                    {"thickness", p.thickness}};
+                    {"z", p.z}};
   const auto& g = c.grid;
   j["grid"] = {{"level", g.level},
                {"ni", g.ni},

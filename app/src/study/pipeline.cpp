@@ -11,7 +11,26 @@
 #include "hullopt/app/hull_io.hpp"
 #include "hullopt/iges/iges.hpp"
 #include "hullopt/nurbs/blend.hpp"
+#include "hullopt/nurbs/modify_hull.hpp"
 #include "hullopt/zigzag/kijima.hpp"
+
+// The CFD stages are wired when their modules are in the build (HULLOPT_STUDY_HAVE_<MODULE>, set
+// by app/CMakeLists.txt) and have the entry points used here; otherwise they stay named seams.
+#if defined(HULLOPT_STUDY_HAVE_GRIDGEN) && defined(HULLOPT_STUDY_HAVE_RANS) && \
+    __has_include("hullopt/grid/hull_grid.hpp") && __has_include("hullopt/rans/solver.hpp")
+#define HULLOPT_STUDY_CFD 1
+#include "hullopt/grid/hull_grid.hpp"
+#include "hullopt/rans/solver.hpp"
+#endif
+#if defined(HULLOPT_STUDY_CFD) && defined(HULLOPT_STUDY_HAVE_SELFPROP) && \
+    defined(HULLOPT_SELFPROP_HAVE_RANS) && __has_include("hullopt/selfprop/rans_flow.hpp")
+#define HULLOPT_STUDY_SELFPROP 1
+#include "hullopt/selfprop/powering.hpp"
+#include "hullopt/selfprop/propeller.hpp"
+#include "hullopt/selfprop/rans_flow.hpp"
+#include "hullopt/selfprop/result_io.hpp"
+#include "hullopt/selfprop/self_propulsion.hpp"
+#endif
 #include "hullopt/zigzag/toml_ship.hpp"
 
 namespace hullopt::study {
@@ -81,6 +100,11 @@ Parents load_parents(const StudyConfig& c) {
       throw StudyError(c.file.string() + ": parent '" + s.name + "': " + e.what());
     }
   }
+  const double lpp = p.hulls[static_cast<std::size_t>(p.reference)].lpp;
+  if (c.condition.lpp > 0.0 && std::abs(c.condition.lpp - lpp) > 1e-6 * lpp)
+    throw StudyError(c.file.string() + ": condition.lpp = " + std::to_string(c.condition.lpp) +
+                     " m, but the parents are " + std::to_string(lpp) +
+                     " m long: scale the parents (parents.unit) or leave condition.lpp out");
   if (p.hulls.size() == 2) {
     try {
       nurbs::check_same_layout(p.hulls[0], p.hulls[1]);
@@ -121,36 +145,74 @@ std::vector<Stage> needed_stages(const StudyConfig& c) {
 }
 
 std::optional<std::string> stage_unavailable(const std::string& stage) {
+#if !defined(HULLOPT_STUDY_CFD)
   if (stage == "grid" || stage == "towed")
     return "stage " + stage +
            " not available in this build (needs the grid generator, issue 4, and the RANS "
            "solver, issue 5)";
+#endif
+#if !defined(HULLOPT_STUDY_SELFPROP)
   if (stage == "selfprop")
     return std::string(
-        "stage selfprop not available in this build (needs the self-propulsion module, issue 6)");
+        "stage selfprop not available in this build (needs the self-propulsion module, issue 6, "
+        "built with rans)");
+#endif
+  (void)stage;
   return std::nullopt;
 }
 
 // ---- stages --------------------------------------------------------------------------------
 
+namespace {
+
+nurbs::DesignLimits design_limits(const DesignSpace& space) {
+  nurbs::DesignLimits l;
+  l.dcp_max = space.dcp_max;
+  l.dlp_max = space.dlp_max;
+  l.half = space.body == "fore" ? nurbs::HalfBody::fore : nurbs::HalfBody::aft;
+  l.allow_extrapolation = space.allow_extrapolation;
+  return l;
+}
+
+nurbs::Parents modify_parents(const Parents& parents) {
+  return {&parents.hulls[0], parents.hulls.size() == 2 ? &parents.hulls[1] : nullptr};
+}
+
+}  // namespace
+
 nurbs::HullSurface modify_stage(const Parents& parents, const DesignSpace& space,
                                 const DesignPoint& d) {
   nurbs::HullSurface hull;
   try {
-    hull = parents.hulls.size() == 2
-               ? nurbs::blend(parents.hulls[0], parents.hulls[1], d.t, space.allow_extrapolation)
-               : parents.hulls[0];
-  } catch (const nurbs::BlendError& e) {
-    throw StageFailure("modify", std::string("blending: ") + e.what());
+    hull = nurbs::modify(modify_parents(parents), {d.t, d.dcp, d.dlp}, design_limits(space));
+  } catch (const std::invalid_argument& e) {  // BlendError, ModifyError
+    throw StageFailure("modify", e.what());
   }
-  const double dcp = d.dcp * space.dcp_max, dlp = d.dlp * space.dlp_max;
-  if (dcp != 0.0 || dlp != 0.0)
-    throw StageFailure("modify",
-                       "Cp-curve control (ΔCp, ΔLp; Eq. 12) not available in this build: the nurbs "
-                       "module has no section shifting yet (issue 3); fix dCp = 0 and dLp = 0 in "
-                       "[design] to run blending only");
   hull.name = "design";
   return hull;
+}
+
+ModifiedDesign modify_and_measure(const Parents& parents, const DesignSpace& space,
+                                  const DesignPoint& d) {
+  ModifiedDesign m;
+  nurbs::DesignEvaluation e;
+  try {
+    e = nurbs::evaluate_design(
+        modify_parents(parents), {d.t, d.dcp, d.dlp},
+        nurbs::make_reference(parents.hulls[static_cast<std::size_t>(parents.reference)]),
+        design_limits(space));
+  } catch (const std::invalid_argument& ex) {  // BlendError, ModifyError: a design outside its box
+    throw StageFailure("modify", ex.what());
+  }
+  m.rejected = e.rejected;
+  m.q["section_order"] = e.constraints.section_order;
+  if (e.hull) {
+    m.hull = std::move(*e.hull);
+    m.hull.name = "design";
+    m.hydrostatics = e.hydrostatics;
+    m.q["main_dimensions"] = e.constraints.main_dimensions;
+  }
+  return m;
 }
 
 Quantities hydrostatic_quantities(const nurbs::Hydrostatics& h, const nurbs::Hydrostatics& ref) {
@@ -167,14 +229,186 @@ Quantities hydrostatic_quantities(const nurbs::Hydrostatics& h, const nurbs::Hyd
           {"lcb", h.lcb / h.lpp}};
 }
 
-TowedResult towed_stage(const StudyConfig&, const nurbs::HullSurface&, const nurbs::Hydrostatics&,
-                        const fs::path&) {
-  throw StageFailure("grid", stage_unavailable("grid")->substr(11));
+#if defined(HULLOPT_STUDY_CFD)
+// The grid and the flow solver of one design, handed from the towed stage to self-propulsion.
+struct CfdState {
+  grid::StructuredGrid grid;
+  std::unique_ptr<rans::Solver> solver;
+};
+
+namespace {
+
+double model_speed(const StudyConfig& c, const nurbs::HullSurface& hull) {
+  return c.condition.reynolds * c.condition.nu / hull.lpp;
 }
 
-SelfPropResult selfprop_stage(const StudyConfig&, const nurbs::HullSurface&,
-                              const nurbs::Hydrostatics&, const TowedResult&, const fs::path&) {
+json history_json(const std::vector<rans::IterationRecord>& h) {
+  json j = json::array();
+  for (const auto& r : h)
+    j.push_back(
+        {{"iteration", r.iteration}, {"mass", r.mass}, {"ct", r.ct}, {"cf", r.cf}, {"cp", r.cp}});
+  return j;
+}
+
+}  // namespace
+#endif
+
+TowedResult towed_stage(const StudyConfig& c, const nurbs::HullSurface& hull,
+                        const nurbs::Hydrostatics& h, const fs::path& folder,
+                        const std::atomic<bool>* cancel) {
+#if defined(HULLOPT_STUDY_CFD)
+  TowedResult out;
+  auto state = std::make_shared<CfdState>();
+  grid::GridSettings gs;
+  const auto& g = c.grid;
+  gs.cells = grid::cell_counts(g.level == "coarse" ? grid::GridLevel::Coarse
+                               : g.level == "fine" ? grid::GridLevel::Fine
+                                                   : grid::GridLevel::Medium);
+  if (g.ni > 0) gs.cells.i = g.ni;
+  if (g.nj > 0) gs.cells.j = g.nj;
+  if (g.nk > 0) gs.cells.k = g.nk;
+  gs.yplus = g.y_plus;
+  gs.reynolds = c.condition.reynolds;
+  gs.upstream = 0.75 * g.far_field;
+  gs.downstream = g.far_field;
+  gs.radius = 0.75 * g.far_field;
+  gs.limits.min_jacobian = g.min_quality;
+  const double lpp = hull.lpp;
+  const double diameter = c.propeller.diameter > 0 ? c.propeller.diameter : 9.86 / 320.0 * lpp;
+  gs.propeller = grid::PropellerDisk{
+      c.propeller.x * lpp, c.propeller.z != 0 ? -c.propeller.z : -h.draft + 0.6 * diameter,
+      diameter, c.propeller.hub_ratio * diameter};
+  try {
+    grid::HullGrid hg = grid::generate_hull_grid(hull, gs);
+    write_file_atomic(folder / "grid.json", grid::to_json(hg.report).dump(2));
+    state->grid = std::move(hg.grid);
+  } catch (
+      const std::exception& e) {  // GridError: the hull could not be gridded or failed the gate
+    throw StageFailure("grid", e.what());
+  }
+  rans::Settings rs;
+  rs.reynolds = c.condition.reynolds;
+  rs.model = c.rans.turbulence == "laminar"       ? rans::TurbulenceModel::Laminar
+             : c.rans.turbulence == "k-omega-sst" ? rans::TurbulenceModel::KOmegaSST
+                                                  : rans::TurbulenceModel::BaldwinLomax;
+  rs.max_iterations = c.rans.max_iterations;
+  rs.residual_drop = c.rans.residual_drop;
+  rs.force_tolerance = c.rans.force_tolerance;
+  rs.threads = c.rans.threads;
+  std::vector<rans::IterationRecord> history;
+  bool converged = false;
+  try {
+    state->solver = std::make_unique<rans::Solver>(state->grid, rs);
+    // In chunks, so that a timeout's cancel flag stops the solver between them.
+    int done = 0;
+    while (done < c.rans.max_iterations && !converged) {
+      if (cancel != nullptr && cancel->load()) throw StageFailure("towed", "cancelled (timeout)");
+      const auto rr = state->solver->run(std::min(100, c.rans.max_iterations - done));
+      history.insert(history.end(), rr.history.begin(), rr.history.end());
+      done += std::max(1, rr.iterations);
+      converged = rr.converged;
+    }
+  } catch (const StageFailure&) {
+    throw;
+  } catch (const std::exception& e) {  // DivergenceError, SetupError
+    throw StageFailure("towed", e.what());
+  }
+  const rans::Forces f = state->solver->forces();
+  const double u0 = model_speed(c, hull);
+  const double q = 0.5 * c.condition.rho * u0 * u0 * f.s0;
+  const double cf0 = 0.075 / std::pow(std::log10(c.condition.reynolds) - 2.0, 2);  // ITTC-1957
+  out.q["RT_tow"] = f.ct * q;
+  out.q["CT_tow"] = f.ct;
+  out.q["CF_tow"] = f.cf;
+  out.q["form_factor"] = f.ct / cf0;
+  rans::WakeSpec ws;
+  ws.x = gs.propeller->x;
+  ws.z = gs.propeller->z;
+  ws.radius = 0.5 * diameter;
+  ws.hub_radius = 0.5 * gs.propeller->hub;
+  try {
+    out.q["1-wn"] = state->solver->nominal_wake(ws).mean_axial;
+  } catch (const std::exception& e) {
+    throw StageFailure("towed", std::string("nominal wake: ") + e.what());
+  }
+  out.report = {{"converged", converged},
+                {"iterations", history.size()},
+                {"speed", u0},
+                {"s0", f.s0},
+                {"ct", f.ct},
+                {"cf", f.cf},
+                {"cp", f.cp},
+                {"rt_tow", f.ct * q},
+                {"history", history_json(history)}};
+  if (!converged) out.report["note"] = "not converged within rans.max_iterations";
+  out.cfd = state;
+  return out;
+#else
+  (void)c, (void)hull, (void)h, (void)folder, (void)cancel;
+  throw StageFailure("grid", stage_unavailable("grid")->substr(11));
+#endif
+}
+
+SelfPropResult selfprop_stage(const StudyConfig& c, const nurbs::HullSurface& hull,
+                              const nurbs::Hydrostatics& h, const TowedResult& towed,
+                              const fs::path& folder) {
+#if defined(HULLOPT_STUDY_SELFPROP)
+  namespace sp = hullopt::selfprop;
+  SelfPropResult out;
+  try {
+    sp::Propeller prop = sp::default_tanker_propeller(hull.lpp, h.draft);
+    auto& g = prop.geometry;
+    if (c.propeller.diameter > 0) g.diameter = c.propeller.diameter;
+    g.hub_ratio = c.propeller.hub_ratio;
+    g.blades = c.propeller.blades;
+    g.ae_a0 = c.propeller.area_ratio;
+    g.p_d = c.propeller.pitch_ratio;
+    g.centre = Eigen::Vector3d(c.propeller.x * hull.lpp, 0.0,
+                               c.propeller.z != 0 ? -c.propeller.z : -h.draft + 0.6 * g.diameter);
+    if (c.propeller.model == "table") {
+      prop.open_water =
+          std::make_shared<sp::TabulatedOpenWater>(sp::read_open_water_csv(c.propeller.table));
+      prop.name = "open-water table " + c.propeller.table.string();
+    } else {
+      prop.open_water = std::make_shared<sp::BSeriesOpenWater>(g.blades, g.ae_a0, g.p_d);
+      prop.name = prop.open_water->describe();
+    }
+    sp::validate(g);
+    sp::Conditions cond;
+    cond.reynolds = c.condition.reynolds;
+    cond.rho = c.condition.rho;
+    cond.nu = c.condition.nu;
+    cond.scale_ratio = c.condition.scale;
+    cond.delta_cf = c.condition.delta_cf;
+    sp::Settings s;
+    s.towed_iterations = 50;  // the towed stage has converged the flow already
+    s.iterations_per_update = c.selfprop.rans_iterations;
+    s.max_updates = c.selfprop.max_iterations;
+    s.force_tolerance = c.selfprop.thrust_tolerance;
+    sp::RansFlow flow(*towed.cfd->solver, towed.cfd->grid);
+    const sp::SelfPropulsionResult r = sp::run_self_propulsion(flow, prop, cond, s);
+    out.report = sp::to_json(r);
+    if (!r.converged)
+      throw StageFailure(
+          "selfprop",
+          "the ship point was not found within selfprop.max_iterations propeller updates");
+    out.q["DHP"] = r.factors.dhp_w;
+    out.q["1-t"] = r.factors.one_minus_t;
+    out.q["1-wT"] = r.factors.one_minus_wt;
+    out.q["n"] = r.n;
+    out.q["eta_D"] = r.factors.eta_d;
+    out.q["RT_sp"] = r.rt_sp;
+    (void)folder;
+  } catch (const StageFailure&) {
+    throw;
+  } catch (const std::exception& e) {
+    throw StageFailure("selfprop", e.what());
+  }
+  return out;
+#else
+  (void)c, (void)hull, (void)h, (void)towed, (void)folder;
   throw StageFailure("selfprop", stage_unavailable("selfprop")->substr(15));
+#endif
 }
 
 ZigzagOutput zigzag_stage(const StudyConfig& c, const nurbs::Hydrostatics& h,
@@ -303,18 +537,26 @@ EvaluationResult Pipeline::evaluate(const DesignPoint& d, const fs::path& folder
   try {
     nurbs::HullSurface hull;
     nurbs::Hydrostatics h;
-    timed("modify", [&] { hull = modify_stage(p_, c_.design, d); });
+    ModifiedDesign m;
+    timed("modify", [&] { m = modify_and_measure(p_, c_.design, d); });
+    r.computed.insert(m.q.begin(), m.q.end());
+    if (!m.rejected.empty()) {
+      // Sections would cross: no hull to measure; the section-order value says how far off.
+      r.status = "infeasible";
+      r.failed_stage = "modify";
+      r.reason = "infeasible at the geometric gate: " + m.rejected;
+      r.corrected = r.computed;
+      finish();
+      return r;
+    }
+    hull = std::move(m.hull);
+    h = m.hydrostatics;
     try {
       write_hull_iges(hull, folder / "hull.igs");
     } catch (const std::exception& e) {
       log << "warning: hull.igs not written: " << e.what() << "\n";
     }
     timed("hydrostatics", [&] {
-      try {
-        h = nurbs::hydrostatics(hull);
-      } catch (const std::exception& e) {
-        throw StageFailure("hydrostatics", e.what());
-      }
       if (!(h.volume > 0.0) || !std::isfinite(h.volume))
         throw StageFailure("hydrostatics", "the modified hull has no underwater volume");
       const Quantities q = hydrostatic_quantities(h, p_.reference_hydrostatics());
@@ -351,7 +593,7 @@ EvaluationResult Pipeline::evaluate(const DesignPoint& d, const fs::path& folder
     std::optional<SelfPropResult> sp;
     if (needs(stages_, Stage::towed)) {
       timed("towed", [&] {
-        towed = towed_stage(c_, hull, h, folder);
+        towed = towed_stage(c_, hull, h, folder, cancel);
         r.computed.insert(towed->q.begin(), towed->q.end());
         write_file_atomic(folder / "forces.json", towed->report.dump(2));
       });
@@ -361,6 +603,7 @@ EvaluationResult Pipeline::evaluate(const DesignPoint& d, const fs::path& folder
         sp = selfprop_stage(c_, hull, h, *towed, folder);
         r.computed.insert(sp->q.begin(), sp->q.end());
         write_file_atomic(folder / "selfprop.json", sp->report.dump(2));
+        towed->cfd.reset();  // the flow field is not kept (memory)
       });
     }
     if (needs(stages_, Stage::zigzag)) {

@@ -104,9 +104,10 @@ std::string front_svg(const StudyResults& r, const std::vector<int>& selected) {
       ys.push_back(py(d));
     }
   if (xs.empty()) return "<p>No design has objective values yet.</p>";
-  const Frame f = make_frame(xs, ys, 760, 480);
+  Frame f = make_frame(xs, ys, 860, 480);
+  f.mr = 210;  // the legend sits right of the plot, never over a point
   std::ostringstream s;
-  s << "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"760\" height=\"480\" "
+  s << "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"860\" height=\"480\" "
        "font-family=\"sans-serif\" font-size=\"11\">\n";
   s << axes(f, two ? c.objectives[0] : "design", two ? c.objectives[1] : c.objectives[0]);
   // Pareto line first, under the points.
@@ -150,7 +151,7 @@ std::string front_svg(const StudyResults& r, const std::vector<int>& selected) {
           X, Y, X + 10, Y + 14, esc(d.label));
   }
   // Legend.
-  const double lx = f.W - f.mr - 190, ly = f.mt + 10;
+  const double lx = f.W - f.mr + 15, ly = f.mt + 10;
   s << fmt::format(
       "<rect x=\"{}\" y=\"{}\" width=\"185\" height=\"86\" fill=\"white\" stroke=\"#aaa\"/>\n", lx,
       ly);
@@ -175,6 +176,18 @@ std::string front_svg(const StudyResults& r, const std::vector<int>& selected) {
       "<circle cx=\"{}\" cy=\"{}\" r=\"6\" fill=\"none\" stroke=\"#1e8449\" "
       "stroke-width=\"2\"/><text x=\"{}\" y=\"{}\">selected</text>\n",
       lx + 12, ly + 78, lx + 24, ly + 82);
+  long gated = 0, failed = 0;
+  for (const auto& d : r.designs) {
+    if (d.status == "infeasible") ++gated;
+    if (d.status == "failed") ++failed;
+  }
+  s << fmt::format(
+      "<text x=\"{}\" y=\"{}\" fill=\"#b9770e\">+ {} stopped at the geometric gate</text>\n", lx,
+      ly + 108, gated);
+  s << fmt::format("<text x=\"{}\" y=\"{}\" fill=\"#922\">+ {} failed (no values)</text>\n", lx,
+                   ly + 124, failed);
+  s << fmt::format("<text x=\"{}\" y=\"{}\" fill=\"#555\">(listed in the table below)</text>\n", lx,
+                   ly + 140);
   s << "</svg>\n";
   return s.str();
 }
@@ -222,6 +235,46 @@ std::string zigzag_svg(const StudyResults& r, const std::vector<const DesignReco
     }
     s << fmt::format("<text x=\"{}\" y=\"{}\" fill=\"{}\">{}</text>\n", f.ml + 8,
                      f.mt + 14 + 14 * k, l.colour, esc(l.label));
+  }
+  s << "</svg>\n";
+  return s.str();
+}
+
+// C_T against iteration of the towed RANS of each shown design (forces.json "history").
+std::string convergence_svg(const StudyResults& r, const std::vector<const DesignRecord*>& ds) {
+  std::vector<std::pair<std::string, std::vector<std::pair<double, double>>>> lines;
+  std::vector<double> xs, ys;
+  for (const DesignRecord* d : ds) {
+    std::ifstream in(r.out / "designs" / design_folder_name(d->number) / "forces.json");
+    if (!in) continue;
+    json j;
+    try {
+      j = json::parse(in);
+    } catch (const json::exception&) {
+      continue;
+    }
+    if (!j.contains("history")) continue;
+    std::vector<std::pair<double, double>> pts;
+    for (const auto& h : j["history"]) {
+      pts.push_back({h.at("iteration").get<double>(), h.at("ct").get<double>()});
+      xs.push_back(pts.back().first);
+      ys.push_back(pts.back().second);
+    }
+    if (!pts.empty()) lines.push_back({d->label, pts});
+  }
+  if (lines.empty()) return "";
+  const Frame f = make_frame(xs, ys, 760, 340);
+  std::ostringstream s;
+  s << "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"760\" height=\"340\" "
+       "font-family=\"sans-serif\" font-size=\"11\">\n";
+  s << axes(f, "iteration", "C_T (towed)");
+  for (std::size_t k = 0; k < lines.size(); ++k) {
+    s << "<polyline fill=\"none\" stroke=\"" << kColours[k % 7]
+      << "\" stroke-width=\"1.3\" points=\"";
+    for (const auto& [x, y] : lines[k].second) s << fmt::format("{:.1f},{:.1f} ", f.X(x), f.Y(y));
+    s << "\"/>\n";
+    s << fmt::format("<text x=\"{}\" y=\"{}\" fill=\"{}\">{}</text>\n", f.ml + 8,
+                     f.mt + 14 + 14 * k, kColours[k % 7], esc(lines[k].first));
   }
   s << "</svg>\n";
   return s.str();
@@ -365,13 +418,10 @@ void write_report(const StudyResults& r, const fs::path& html) {
   h << "<h2>Zigzag time histories (" << esc(c.manoeuvring.test) << ")</h2>\n"
     << zigzag_svg(r, shown);
   h << "<h2>Convergence histories</h2>\n";
-  bool any_history = false;
-  for (const DesignRecord* d : shown)
-    any_history = any_history ||
-                  fs::exists(r.out / "designs" / design_folder_name(d->number) / "forces.json");
-  h << (any_history ? "<p>RANS force histories: see forces.json in each design folder.</p>\n"
-                    : "<p>No RANS convergence history: the towed and self-propulsion stages did "
-                      "not run in this study.</p>\n");
+  const std::string conv = convergence_svg(r, shown);
+  h << (conv.empty()
+            ? "<p>No RANS convergence history: the towed stage did not run for these designs.</p>\n"
+            : conv);
   h << "<h2>Surface pressure and wake plane</h2>\n<p>Not drawn: they need the RANS stage's fields, "
        "not run in this study.</p>\n";
 

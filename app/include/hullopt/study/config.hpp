@@ -52,16 +52,15 @@ struct Condition {
 };
 
 struct PropellerSpec {
-  std::string model = "wageningen-b";  // open-water model: wageningen-b | kp505 | table
+  std::string model = "wageningen-b";  // open-water model: wageningen-b | table
   std::filesystem::path table;         // CSV J, KT, KQ when model = "table"
-  double diameter = 0.0;               // m (model scale); 0: 0.65 × draft
+  double diameter = 0.0;               // m (model scale); 0: KP458 proportion 9.86/320 Lpp
   double pitch_ratio = 0.72;           // P/D at 0.7 R
   double area_ratio = 0.431;           // A_E/A_0
   int blades = 4;
-  double hub_ratio = 0.18;  // R_H / R_P
-  double x = 0.98;          // disk centre, x / Lpp from the FP
-  double z = 0.0;           // disk centre below the waterline (m); 0: -0.6 draft
-  double thickness = 0.0;   // disk thickness (m); 0: 0.05 D
+  double hub_ratio = 0.167;  // hub diameter / D
+  double x = 0.98;           // disk centre, x / Lpp from the FP
+  double z = 0.0;            // disk centre below the waterline (m); 0: -0.6 draft
 };
 
 struct GridSpec {
@@ -69,7 +68,7 @@ struct GridSpec {
   int ni = 0, nj = 0, nk = 0;    // overrides of the level's point counts (0: the level's)
   double y_plus = 1.0;           // first-cell y+ target
   double far_field = 2.0;        // outer boundary distance in Lpp
-  double min_quality = 0.05;     // gate: smallest allowed cell quality (0..1)
+  double min_quality = 0.0;  // gate: every cell's scaled corner Jacobian must exceed this (-1..1)
 };
 
 struct RansSpec {
@@ -81,9 +80,9 @@ struct RansSpec {
 };
 
 struct SelfPropSpec {
-  int max_iterations = 20;         // outer propeller-rate iterations
-  double thrust_tolerance = 1e-3;  // relative thrust balance
-  int rans_iterations = 400;       // RANS iterations per propeller-rate update
+  int max_iterations = 60;         // propeller-rate updates before giving up
+  double thrust_tolerance = 2e-3;  // |T − (R_T(SP) − SFC)| <= tol · T
+  int rans_iterations = 100;       // RANS iterations between propeller-rate updates
 };
 
 struct ManoeuvringSpec {

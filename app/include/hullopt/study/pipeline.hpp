@@ -5,8 +5,10 @@
 // that fail with "stage X not available in this build" — never made-up numbers.
 #pragma once
 
+#include <atomic>
 #include <filesystem>
 #include <map>
+#include <memory>
 #include <optional>
 #include <span>
 #include <stdexcept>
@@ -56,14 +58,28 @@ std::vector<Stage> needed_stages(const StudyConfig& c);
 // Whether this build can run a stage, and if not, why.
 std::optional<std::string> stage_unavailable(const std::string& stage);
 
+// Blend (Eq. 11) then Lackenby shift (Eq. 12–14), nurbs::modify. Throws StageFailure("modify").
 nurbs::HullSurface modify_stage(const Parents& parents, const DesignSpace& space,
                                 const DesignPoint& d);
+// The same, with the hull's hydrostatics and the geometric constraint values (nurbs::
+// evaluate_design): section_order (> 0: sections keep their order) and main_dimensions (>= 0:
+// Lpp, B, D kept). A design whose sections would cross has no hull and says why in `rejected`.
+struct ModifiedDesign {
+  nurbs::HullSurface hull;
+  nurbs::Hydrostatics hydrostatics;
+  Quantities q;
+  std::string rejected;
+};
+ModifiedDesign modify_and_measure(const Parents& parents, const DesignSpace& space,
+                                  const DesignPoint& d);
 Quantities hydrostatic_quantities(const nurbs::Hydrostatics& h,
                                   const nurbs::Hydrostatics& reference);
 
+struct CfdState;  // the design's grid and flow solver, from the towed stage to self-propulsion
 struct TowedResult {
   Quantities q;
   nlohmann::json report;  // forces, convergence history
+  std::shared_ptr<CfdState> cfd;
 };
 struct SelfPropResult {
   Quantities q;
@@ -76,7 +92,8 @@ struct ZigzagOutput {
 };
 // grid + towed RANS (the grid's quality gate is part of this stage's first half).
 TowedResult towed_stage(const StudyConfig& c, const nurbs::HullSurface& hull,
-                        const nurbs::Hydrostatics& h, const std::filesystem::path& folder);
+                        const nurbs::Hydrostatics& h, const std::filesystem::path& folder,
+                        const std::atomic<bool>* cancel = nullptr);
 SelfPropResult selfprop_stage(const StudyConfig& c, const nurbs::HullSurface& hull,
                               const nurbs::Hydrostatics& h, const TowedResult& towed,
                               const std::filesystem::path& folder);
