@@ -1,0 +1,134 @@
+// hullopt grid …: the O-O grid around a hull, its quality report, VTS / Plot3D output.
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <sstream>
+
+#include "hullopt/app/commands.hpp"
+#include "hullopt/app/hull_io.hpp"
+#include "hullopt/grid/hull_grid.hpp"
+#include "hullopt/grid/writers.hpp"
+
+namespace hullopt::app {
+namespace {
+
+struct GridOptions {
+  std::string file, out, level = "medium", format, prop;
+  std::optional<long> cells;
+  double yplus = 1.0, reynolds = 3.11e6;
+  bool report = false, json = false;
+};
+
+grid::PropellerDisk parse_prop(const std::string& text) {
+  std::istringstream in(text);
+  grid::PropellerDisk d;
+  char c1 = 0, c2 = 0, c3 = 0;
+  if (!(in >> d.x >> c1 >> d.z >> c2 >> d.diameter >> c3 >> d.hub) || c1 != ',' || c2 != ',' ||
+      c3 != ',' || !(d.diameter > 0) || d.hub < 0 || d.hub >= d.diameter)
+    throw UserError(
+        "--prop '" + text +
+        "': give x,z,D,hub in metres (ship frame, 0 <= hub < D), e.g. 3.94,-0.18,0.124,0.022");
+  return d;
+}
+
+void print_report(const grid::QualityReport& r) {
+  std::printf("cells %zu   min scaled Jacobian %.4f   min volume %.3g m3   polar cells %zu\n",
+              r.cells, r.min_jacobian, r.min_volume, r.polar_cells);
+  std::printf("wall-normal angle max %.2f deg, mean %.3f deg   first-cell height %.4g m\n",
+              r.max_wall_angle_deg, r.mean_wall_angle_deg, r.first_cell_height);
+  std::printf("max expansion ratio %.3f (%s)\n", r.max_expansion_ratio, r.max_expansion_at.c_str());
+  if (r.propeller_disk_cells) std::printf("propeller disk cells %zu\n", r.propeller_disk_cells);
+  std::printf("gate: %s\n", r.passed ? "passed" : "FAILED");
+  for (const auto& f : r.failures) std::printf("  %s\n", f.c_str());
+}
+
+}  // namespace
+
+void add_grid_commands(CLI::App& app) {
+  auto* cmd = app.add_subcommand(
+      "grid", "O-O structured grid around the underwater hull (both sides), with quality gate");
+  auto o = std::make_shared<GridOptions>();
+  auto hull_opts = std::make_shared<HullOptions>();
+  cmd->add_option("FILE", o->file, "IGES hull file")->required();
+  add_hull_options(*cmd, *hull_opts);
+  auto* level =
+      cmd->add_option(
+             "--level", o->level,
+             "Grid level: coarse | medium (~200k cells) | fine (ratio sqrt 2 per direction)")
+          ->check(CLI::IsMember({"coarse", "medium", "fine"}));
+  cmd->add_option("--cells", o->cells, "Total cell count instead of a level (medium proportions)")
+      ->excludes(level);
+  cmd->add_option("--yplus", o->yplus, "Target first-cell y+ (flat-plate estimate, ITTC-1957 C_F)")
+      ->check(CLI::PositiveNumber);
+  cmd->add_option("--rn", o->reynolds, "Reynolds number U Lpp / nu")->check(CLI::PositiveNumber);
+  cmd->add_option("--prop", o->prop,
+                  "Propeller disk x,z,D,hub (m, ship frame): refine the grid there");
+  cmd->add_flag("--report", o->report, "Print the quality report");
+  cmd->add_flag("--json", o->json, "With --report: print the report as one JSON object");
+  cmd->add_option("--format", o->format,
+                  "Output format: vts | plot3d (default from the -o extension, else vts)")
+      ->check(CLI::IsMember({"vts", "plot3d"}));
+  cmd->add_option("-o,--output", o->out, "Output grid file (.vts or .xyz)");
+  cmd->callback([o, hull_opts] {
+    if (o->json && !o->report) throw UserError("--json needs --report");
+    if (o->out.empty() && !o->report)
+      throw UserError("give -o GRID.vts (or --report to only check the grid)");
+    const LoadedHull loaded = load_hull(o->file, *hull_opts);
+    grid::GridSettings s;
+    try {
+      s.cells = o->cells ? grid::cell_counts(*o->cells)
+                         : grid::cell_counts(o->level == "coarse" ? grid::GridLevel::Coarse
+                                             : o->level == "fine" ? grid::GridLevel::Fine
+                                                                  : grid::GridLevel::Medium);
+    } catch (const grid::GridError& e) {
+      throw UserError(std::string("--cells: ") + e.what());
+    }
+    s.yplus = o->yplus;
+    s.reynolds = o->reynolds;
+    if (!o->prop.empty()) s.propeller = parse_prop(o->prop);
+    grid::HullGrid g;
+    try {
+      g = grid::build_hull_grid_unchecked(loaded.hull, s);
+    } catch (const grid::GridError& e) {
+      throw UserError(o->file + ": " + e.what());
+    }
+    if (o->report) {
+      if (o->json) {
+        nlohmann::json j = grid::to_json(g.report);
+        j["file"] = o->file;
+        j["ni"] = g.grid.ni;
+        j["nj"] = g.grid.nj;
+        j["nk"] = g.grid.nk;
+        std::cout << j.dump(2) << '\n';
+      } else {
+        print_report(g.report);
+      }
+    }
+    if (!g.report.passed) {  // never write a grid that fails the gate
+      std::ostringstream msg;
+      msg << o->file << ": the grid fails the quality gate; nothing written";
+      for (const auto& f : g.report.failures) msg << "\n  " << f;
+      throw UserError(msg.str());
+    }
+    if (o->out.empty()) return;
+    std::string format = o->format;
+    if (format.empty())
+      format = std::filesystem::path(o->out).extension() == ".xyz" ? "plot3d" : "vts";
+    try {
+      if (format == "plot3d")
+        grid::write_plot3d(g.grid, o->out);
+      else
+        grid::write_vts(g.grid, o->out);
+    } catch (const grid::GridError& e) {
+      throw UserError(e.what());
+    }
+    if (!o->json)
+      std::printf("wrote %s (%dx%dx%d points, %s)\n", o->out.c_str(), g.grid.ni, g.grid.nj,
+                  g.grid.nk, format.c_str());
+  });
+}
+
+}  // namespace hullopt::app

@@ -1,0 +1,52 @@
+// hullopt grid: the JSON report parses, a passing grid is written, bad input exits 2 with a
+// message.
+#include <gtest/gtest.h>
+
+#include <array>
+#include <cstdio>
+#include <filesystem>
+#include <nlohmann/json.hpp>
+#include <string>
+
+namespace {
+
+struct CliRun {
+  int status;
+  std::string out;
+};
+
+CliRun run(const std::string& args) {
+  const std::string cmd = std::string(HULLOPT_BINARY_DIR) + "/bin/hullopt " + args + " 2>/dev/null";
+  CliRun r{0, {}};
+  FILE* p = popen(cmd.c_str(), "r");
+  std::array<char, 4096> buf{};
+  while (p && fgets(buf.data(), buf.size(), p)) r.out += buf.data();
+  const int st = p ? pclose(p) : -1;
+  r.status = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+  return r;
+}
+
+const std::string tanker = std::string(HULLOPT_SOURCE_DIR) + "/examples/hulls/tanker_v.igs";
+
+}  // namespace
+
+TEST(GridCli, ReportJsonParsesAndTheGridIsWritten) {
+  const auto file = std::filesystem::temp_directory_path() / "hullopt_cli_grid.vts";
+  const CliRun r = run("grid " + tanker + " --level coarse --report --json -o " + file.string());
+  ASSERT_EQ(r.status, 0) << r.out;
+  const auto j = nlohmann::json::parse(r.out);
+  for (const char* key :
+       {"cells", "min_jacobian", "max_wall_angle_deg", "max_expansion_ratio", "passed"})
+    EXPECT_TRUE(j.contains(key)) << key;
+  EXPECT_TRUE(j["passed"].get<bool>());
+  EXPECT_GT(j["min_jacobian"].get<double>(), 0.0);
+  EXPECT_TRUE(std::filesystem::exists(file));
+  std::filesystem::remove(file);
+}
+
+TEST(GridCli, BadInputExitsTwo) {
+  EXPECT_EQ(run("grid /nonexistent/hull.igs -o /tmp/x.vts").status, 2);
+  EXPECT_EQ(run("grid " + tanker + " --cells 10 -o /tmp/x.vts").status, 2);
+  EXPECT_EQ(run("grid " + tanker + " --prop 1,2 -o /tmp/x.vts").status, 2);
+  EXPECT_EQ(run("grid " + tanker).status, 2);  // neither -o nor --report
+}
