@@ -313,7 +313,7 @@ struct Cap {
 SurfaceGrid make_surface_grid(const nurbs::HullSurface& hull, const HullProjector& projector,
                               int ni, int nh, std::optional<double> x_cluster) {
   const double L = hull.lpp;
-  const double tol = 1e-4 * L;
+  const double tol = 1e-3 * L;  // chaining gap: trimmed multi-patch files leave small seams
   if (ni < 8 || nh < 4)
     throw GridError("surface grid needs at least 8 stations and 4 half-girth points");
   std::vector<std::vector<nurbs::TrimPolygon>> trims;
