@@ -1,7 +1,29 @@
+# The study library (issue 9, namespace hullopt::study): the design-study pipeline, with the hull
+# loading and SVG helpers it shares with the command line. Stages whose module is not built stay
+# named seams (HULLOPT_STUDY_HAVE_<MODULE> tells which are wired).
+file(GLOB study_sources CONFIGURE_DEPENDS src/study/*.cpp)
+add_library(hullopt_study STATIC ${study_sources} src/hull_io.cpp src/svg.cpp)
+add_library(hullopt::study ALIAS hullopt_study)
+target_include_directories(hullopt_study PUBLIC include)
+target_link_libraries(hullopt_study PUBLIC hullopt::nurbs hullopt::iges CLI11::CLI11 nlohmann_json::nlohmann_json
+  PRIVATE hullopt_warnings fmt::fmt tomlplusplus::tomlplusplus)
+target_compile_definitions(hullopt_study PRIVATE HULLOPT_VERSION="${PROJECT_VERSION}")
+foreach(module gridgen rans selfprop zigzag optimizer)
+  if(TARGET hullopt_${module})
+    target_link_libraries(hullopt_study PUBLIC hullopt::${module})
+    string(TOUPPER ${module} upper)
+    target_compile_definitions(hullopt_study PUBLIC HULLOPT_STUDY_HAVE_${upper}=1)
+  endif()
+endforeach()
+
 # The hullopt executable: one subcommand per module (app/src/cmd_<module>.cpp), wired in main.cpp.
-set(app_sources src/main.cpp src/cmd_hull.cpp src/hull_io.cpp src/svg.cpp)
-set(app_libs hullopt::nurbs hullopt::iges)
+set(app_sources src/main.cpp src/cmd_hull.cpp)
 set(app_defs "")
+set(app_libs hullopt::study hullopt::nurbs hullopt::iges)
+if(TARGET hullopt_zigzag AND TARGET hullopt_optimizer)
+  list(APPEND app_sources src/cmd_study.cpp)
+  list(APPEND app_defs HULLOPT_HAVE_STUDY=1)
+endif()
 foreach(module gridgen rans selfprop zigzag optimizer)
   if(TARGET hullopt_${module} AND EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/src/cmd_${module}.cpp")
     list(APPEND app_sources src/cmd_${module}.cpp)

@@ -9,8 +9,9 @@ function(hullopt_test name)
   target_compile_definitions(${name} PRIVATE
     HULLOPT_SHARED_DIR="${HULLOPT_SHARED_DIR}" HULLOPT_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     HULLOPT_BINARY_DIR="${PROJECT_BINARY_DIR}")
-  # Escape the list so that gtest_discover_tests keeps every label, not only the first.
-  string(REPLACE ";" "\\;" labels "${ARG_LABELS}")
+  # gtest_discover_tests flattens its PROPERTIES list, so a second label would become a property
+  # name and be lost: join the labels into one ("app+study+slow"); ctest -L/-LE match it by regex.
+  string(REPLACE ";" "+" labels "${ARG_LABELS}")
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "${labels}")
 endfunction()
 

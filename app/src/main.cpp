@@ -26,6 +26,9 @@ int main(int argc, char** argv) {
 #if defined(HULLOPT_HAVE_OPTIMIZER)
   hullopt::app::add_optimizer_commands(app);
 #endif
+#if defined(HULLOPT_HAVE_STUDY)
+  hullopt::app::add_study_commands(app);
+#endif
 
   try {
     app.parse(argc, argv);

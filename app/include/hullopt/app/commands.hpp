@@ -11,6 +11,7 @@ void add_rans_commands(CLI::App& app);
 void add_selfprop_commands(CLI::App& app);
 void add_zigzag_commands(CLI::App& app);
 void add_optimizer_commands(CLI::App& app);
+void add_study_commands(CLI::App& app);
 
 // A user error (bad input, bad option): main prints "hullopt: <message>" and exits with 2.
 struct UserError : std::runtime_error {
