@@ -1,7 +1,10 @@
 #!/usr/bin/env bash
-# The main job until `hullopt study run` exists: generate the V and U tanker parents, report their
-# hydrostatics, draw their body plans, export meshes, and run the 10/10 zigzag of each from its
-# geometry (the second objective of the paper's study) — the pipeline as far as it exists.
+# The main job: generate the V and U tanker parents, report their hydrostatics, draw their body
+# plans, export meshes, run the 10/10 zigzag of each from its geometry, grid the V parent (coarse
+# O-O grid with its quality report), then run the design study over the paper's variables (T, dCp,
+# dLp) with the objectives every stage of which works today (OSA and wetted surface;
+# examples/tanker-stern/geometry.toml) and write its HTML report. The DHP study
+# (examples/tanker-stern/quick.toml) becomes the main job once the RANS converges on hull grids.
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 hullopt="$root/build/bin/hullopt"
@@ -18,4 +21,8 @@ for stern in V U; do
   echo "10/10 zigzag of the $stern parent: $(grep -E '"(first|second)_overshoot_deg"' "$out/zigzag_$stern.json" | tr -d ' \n')"
 done
 "$hullopt" hull compare "$out/tanker_V.igs" "$out/tanker_U.igs" -o "$out/compare_V_U.svg"
+"$hullopt" grid "$out/tanker_V.igs" --level coarse --report -o "$out/grid_V_coarse.vts"
+# --resume: a first run starts the study, a later one continues it without recomputing anything.
+"$hullopt" study run "$root/examples/tanker-stern/geometry.toml" --resume
+"$hullopt" study report "$root/examples/tanker-stern/out-geometry"
 echo "main job done: results in $out"
