@@ -1,7 +1,9 @@
 // Wigley double body with Baldwin-Lomax: cells, iterations, wall time, C_T, C_F, 1 + k, 1 - w_n,
-// peak memory. Usage: bench_rans_wigley [RN] [THREADS] [MAX_ITERATIONS] [simple|simplec]
+// peak memory. Usage: bench_rans_wigley [RN] [THREADS] [MAX_ITERATIONS] [simple|simplec] [ALPHA_U]
+// [ALPHA_P] [bl|laminar] [N_GIRTH N_NORMAL]
 #include <sys/resource.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -19,7 +21,10 @@ int main(int argc, char** argv) {
   const int iterations = argc > 3 ? std::atoi(argv[3]) : 3000;
   const std::string coupling = argc > 4 ? argv[4] : "simple";
   hr::test::WigleySpec ws;
-  const auto g = hr::test::wigley(ws);
+  if (argc > 9) {
+    ws.n_girth = std::atoi(argv[8]);
+    ws.n_normal = std::atoi(argv[9]);
+  }
   hr::Settings s;
   s.reynolds = rn;
   s.model = hr::TurbulenceModel::BaldwinLomax;
@@ -29,11 +34,35 @@ int main(int argc, char** argv) {
     s.velocity_relaxation = 0.5;
     s.pressure_relaxation = 0.2;
   }
+  if (argc > 5) s.velocity_relaxation = std::atof(argv[5]);
+  if (argc > 6) s.pressure_relaxation = std::atof(argv[6]);
+  if (argc > 7 && std::string(argv[7]) == "laminar") s.model = hr::TurbulenceModel::Laminar;
+  if (argc > 10) s.convection_blend = std::atof(argv[10]);
+  if (argc > 11) s.bounded_convection = std::atoi(argv[11]) != 0;
+  if (argc > 13) {
+    ws.n_up = std::atoi(argv[12]);
+    ws.n_hull = std::atoi(argv[13]);
+    ws.n_down = std::atoi(argv[14]);
+  }
+  if (argc > 15) s.bl_peak_drop = std::atof(argv[15]);
+  if (argc > 16) s.eddy_viscosity_relaxation = std::atof(argv[16]);
+  if (argc > 17) s.eddy_viscosity_freeze = std::atoi(argv[17]);
+  const auto g = hr::test::wigley(ws);
   hr::Solver solver(g, s);
   const auto t0 = std::chrono::steady_clock::now();
   hr::RunReport rep;
   try {
-    rep = solver.run(iterations);
+    // Chunks of 100 iterations, printing the residuals and C_T as it goes.
+    int done = 0;
+    while (done < iterations) {
+      rep = solver.run(std::min(100, iterations - done));
+      done += rep.iterations;
+      const auto& h = rep.history.back();
+      std::printf("it %5d  mass %.2e  mom %.2e %.2e %.2e  ct %.5e  p-it %d\n", h.iteration, h.mass,
+                  h.momentum[0], h.momentum[1], h.momentum[2], h.ct, h.pressure_iterations);
+      std::fflush(stdout);
+      if (rep.converged) break;
+    }
   } catch (const hr::DivergenceError& e) {
     std::printf("diverged: %s\n", e.what());
     return 1;

@@ -119,12 +119,20 @@ struct Solver::Impl {
         if (kind == FaceKind::Interior) {
           const double w = hi == 1 ? F.fx[f] : 1.0 - F.fx[f];  // weight of this cell
           gu += (w * U[c] + (1.0 - w) * U[nb]) * So.transpose();
-          gp += (w * p[c] + (1.0 - w) * p[nb]) * So;
+          double pf = w * p[c] + (1.0 - w) * p[nb];
+          // Balanced body force: the face pressure extrapolated from each side with grad p = f,
+          // so a force that ends at a face (actuator disk) gives its cells grad p = f and the
+          // cells beside it none, instead of smearing the jump over four cells.
+          if (!body.empty())
+            pf += w * body[c].dot(F.xf[f] - m.xc[c]) + (1.0 - w) * body[nb].dot(F.xf[f] - m.xc[nb]);
+          gp += pf * So;
           return;
         }
         const Vec3 n = So.normalized();
         gu += boundary_velocity(kind, d, f, c, n) * So.transpose();
-        gp += (kind == FaceKind::Outflow ? 0.0 : p[c]) * So;
+        double pb = kind == FaceKind::Outflow ? 0.0 : p[c];
+        if (!body.empty() && kind != FaceKind::Outflow) pb += body[c].dot(F.xf[f] - m.xc[c]);
+        gp += pb * So;
       });
       gradU[c] = gu / m.vol[c];
       gradp[c] = gp / m.vol[c];
@@ -138,7 +146,7 @@ struct Solver::Impl {
 #pragma omp parallel for num_threads(ntc) schedule(static)
     for (std::size_t c = 0; c < nc; ++c) {
       const auto ijk = m.ijk(c);
-      double ap = 0.0, anb_sum = 0.0;
+      double ap = 0.0, anb_sum = 0.0, net_out = 0.0;
       Vec3 b = Vec3::Zero();
       faces_of(c, ijk, [&](std::size_t d, int hi, std::size_t f, std::size_t nb, double sign) {
         const FaceSet& F = m.faces[d];
@@ -148,6 +156,7 @@ struct Solver::Impl {
         if (kind == FaceKind::Degenerate) return;
         const Vec3 So = sign * F.S[f];
         const double Fo = sign * flux[d][f];
+        net_out += Fo;
         if (kind == FaceKind::Interior) {
           const double w = hi == 1 ? F.fx[f] : 1.0 - F.fx[f];
           const double muf = w * mu[c] + (1.0 - w) * mu[nb];
@@ -204,6 +213,11 @@ struct Solver::Impl {
             break;
         }
       });
+      // Convection in the form sum F (u_f - u_P): the continuity error of the current fluxes,
+      // (sum F) u_P, is taken out, so a_P >= sum a_nb even while a cell has a transient net
+      // inflow. It vanishes with the mass residual, so the converged solution is the conservative
+      // one.
+      ap -= net_out;
       b -= m.vol[c] * gradp[c];
       if (!body.empty()) b += m.vol[c] * body[c];
       const double apr = ap / alpha;
@@ -242,7 +256,18 @@ struct Solver::Impl {
           const double Df = w * D[L] + (1.0 - w) * D[Uc];
           const Vec3 gpb = w * gradp[L] + (1.0 - w) * gradp[Uc];
           const Vec3 E = (m.xc[Uc] - m.xc[L]) * F.gcoef[f];
-          flux[d][f] = ub.dot(F.S[f]) - Df * ((p[Uc] - p[L]) * F.gcoef[f] - gpb.dot(E));
+          double fl = ub.dot(F.S[f]) - Df * ((p[Uc] - p[L]) * F.gcoef[f] - gpb.dot(E));
+          if (!body.empty()) {
+            // The body force enters the face flux like the pressure gradient: its compact
+            // integral from centre to centre (piecewise constant per cell) replaces the
+            // interpolated one (they differ only where the face is off the midpoint), matching
+            // the balanced face pressure of compute_gradients().
+            const Vec3 dl = F.xf[f] - m.xc[L], du = m.xc[Uc] - F.xf[f];
+            const double compact = body[L].dot(dl) + body[Uc].dot(du);
+            const double interp = (w * body[L] + (1.0 - w) * body[Uc]).dot(dl + du);
+            fl += Df * F.gcoef[f] * (compact - interp);
+          }
+          flux[d][f] = fl;
         } else if (kind == FaceKind::Inflow || kind == FaceKind::Outflow) {
           const std::size_t fi = f % static_cast<std::size_t>(F.dims.n[0]);
           const std::size_t fj =
@@ -463,7 +488,8 @@ struct Solver::Impl {
 
   void iterate() {
     compute_gradients();
-    if (s.model == TurbulenceModel::BaldwinLomax) {
+    if (s.model == TurbulenceModel::BaldwinLomax &&
+        (s.eddy_viscosity_freeze <= 0 || iterations < s.eddy_viscosity_freeze)) {
       detail::baldwin_lomax(m, walls, U, gradU, s, nut, nt);
     }
     const double nu = 1.0 / s.reynolds;

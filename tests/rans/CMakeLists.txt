@@ -9,3 +9,5 @@ hullopt_test(test_rans_cli SOURCES test_cli.cpp LIBS hullopt::rans nlohmann_json
 if(TARGET hullopt)
   add_dependencies(test_rans_cli hullopt)
 endif()
+# Wigley double body (3132 iterations, ~17-40 s in Release depending on load): slow.
+hullopt_test(test_rans_wigley SOURCES test_wigley.cpp LIBS hullopt::rans LABELS rans slow)

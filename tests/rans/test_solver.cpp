@@ -2,6 +2,7 @@
 // bad input.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 
@@ -69,6 +70,25 @@ TEST(RansSolver, ActuatorDiskMomentumBalanceCloses) {
   std::printf("thrust %.6f, momentum flux change %.6f, ratio %.5f\n", thrust, m_out - m_in,
               (m_out - m_in) / thrust);
   EXPECT_NEAR((m_out - m_in) / thrust, 1.0, 0.01);
+  // Along the cells next to the axis the flow through a thin disk is smooth: u is continuous
+  // across the force-carrying cells (the pressure jumps instead). Without the body force in the
+  // Rhie-Chow face flux u jumped by ~0.18 U0 across them; allow a quarter of the far-wake
+  // speed-up between neighbouring cells.
+  std::vector<std::size_t> axis;
+  for (std::size_t c = 0; c < xc.size(); ++c)
+    if (std::abs(xc[c].y() - 1.0 / 24.0) < 1e-9 && std::abs(xc[c].z() - 1.0 / 24.0) < 1e-9)
+      axis.push_back(c);
+  ASSERT_GT(axis.size(), 10U);
+  double jump = 0.0;
+  for (std::size_t q = 0; q + 1 < axis.size(); ++q) {
+    const std::size_t a = axis[q], b = axis[q + 1];
+    std::printf("x %.4f u %.4f p %.4f\n", xc[a].x(), u[a].x(), p[a]);
+    if (std::abs(xc[a].x()) < 0.5) jump = std::max(jump, std::abs(u[b].x() - u[a].x()));
+  }
+  const double wake = u[axis.back()].x() - u[axis.front()].x();
+  std::printf("largest neighbour jump of u near the disk %.4f, far-wake speed-up %.4f\n", jump,
+              wake);
+  EXPECT_LT(jump, 0.25 * wake);
 }
 
 TEST(RansSolver, RestartEqualsContinuousRun) {

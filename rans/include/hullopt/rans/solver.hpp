@@ -66,6 +66,10 @@ struct Settings {
       0.05;  ///< relative residual drop of the pressure correction per iteration
   int pressure_max_iterations = 30;
   double eddy_viscosity_relaxation = 0.5;
+  /// Hold nu_t fixed from this iteration on (0 = update every iteration). Baldwin-Lomax's F_max
+  /// search jumps between grid cells in the near wake, which keeps the momentum residual of a
+  /// ship double body at ~3e-3; with nu_t frozen the rest converges to the stop criterion.
+  int eddy_viscosity_freeze = 0;
 
   // Baldwin-Lomax (physics.md §5; AIAA 78-257). C_wk: the published 0.25 (CFL3D uses 1.0).
   double bl_cwk = 0.25;
