@@ -79,9 +79,7 @@ std::vector<double> wall_distances(int cells, double y1, double total, double h_
   return d;
 }
 
-}  // namespace
-
-HullGrid build_hull_grid_unchecked(const nurbs::HullSurface& hull, const GridSettings& st) {
+HullGrid build_once(const nurbs::HullSurface& hull, const GridSettings& st, int cap_sweeps) {
   if (!(hull.lpp > 0) || hull.patches.empty())
     throw GridError("hull has no patches or no Lpp; load it in the ship frame first");
   if (!hull.half_body)
@@ -97,7 +95,8 @@ HullGrid build_hull_grid_unchecked(const nurbs::HullSurface& hull, const GridSet
   const detail::HullProjector projector(hull);
   std::optional<double> x_cluster;
   if (st.propeller) x_cluster = st.propeller->x;
-  const detail::SurfaceGrid sg = detail::make_surface_grid(hull, projector, ni, nh, x_cluster);
+  const detail::SurfaceGrid sg =
+      detail::make_surface_grid(hull, projector, ni, nh, x_cluster, cap_sweeps);
 
   // Outer boundary: half spheroid; stations spread by the keel-line arc length.
   const double x_front = -st.upstream * L, x_back = L + st.downstream * L;
@@ -369,6 +368,23 @@ HullGrid build_hull_grid_unchecked(const nurbs::HullSurface& hull, const GridSet
                 sg.x_bow_cap / L, sg.x_stern_cap / L);
   out.grid.description = buf;
   return out;
+}
+
+}  // namespace
+
+HullGrid build_hull_grid_unchecked(const nurbs::HullSurface& hull, const GridSettings& st) {
+  // The frontal lift of the caps leaves jumps that the surface Laplace sweeps even out; on some
+  // sterns (U-shaped, Lackenby-shifted) 12 sweeps leave twisted wall quads and more sweeps pull
+  // others onto the skeg edge. No one count suits every hull of the design box, so stronger
+  // smoothing is tried in turn and the first grid that passes the gate is returned (the first
+  // attempt's report otherwise, so the failure names the cells of the default set-up).
+  HullGrid first;
+  for (int cap_sweeps : {12, 30, 60}) {
+    HullGrid g = build_once(hull, st, cap_sweeps);
+    if (g.report.passed) return g;
+    if (cap_sweeps == 12) first = std::move(g);
+  }
+  return first;
 }
 
 HullGrid generate_hull_grid(const nurbs::HullSurface& hull, const GridSettings& settings) {

@@ -311,7 +311,7 @@ struct Cap {
 }  // namespace
 
 SurfaceGrid make_surface_grid(const nurbs::HullSurface& hull, const HullProjector& projector,
-                              int ni, int nh, std::optional<double> x_cluster) {
+                              int ni, int nh, std::optional<double> x_cluster, int cap_sweeps) {
   const double L = hull.lpp;
   const double tol = 1e-3 * L;  // chaining gap: trimmed multi-patch files leave small seams
   if (ni < 8 || nh < 4)
@@ -488,7 +488,7 @@ SurfaceGrid make_surface_grid(const nurbs::HullSurface& hull, const HullProjecto
   }
   // Laplace smoothing of the cap stations on the surface (re-projected each sweep): evens out the
   // jumps of the frontal lift where the hull is nearly parallel to x (stern bulb, forefoot).
-  for (int sweep = 0; sweep < 12; ++sweep)
+  for (int sweep = 0; sweep < cap_sweeps; ++sweep)
     for (int pass = 0; pass < 2; ++pass) {
       const int i0 = pass == 0 ? 1 : ni - 1 - na, i1 = pass == 0 ? nb : ni - 2;
       for (int i = i0; i <= i1; ++i)

@@ -55,7 +55,8 @@ struct SurfaceGrid {
 };
 
 /// ni stations, nh half-girth points; stations cluster toward x_cluster (propeller) when given.
+/// cap_sweeps: Laplace sweeps evening out the cap stations on the surface.
 SurfaceGrid make_surface_grid(const nurbs::HullSurface& hull, const HullProjector& projector,
-                              int ni, int nh, std::optional<double> x_cluster);
+                              int ni, int nh, std::optional<double> x_cluster, int cap_sweeps = 12);
 
 }  // namespace hullopt::grid::detail

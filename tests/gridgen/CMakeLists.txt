@@ -3,3 +3,8 @@ hullopt_test(test_gridgen SOURCES test_gridgen.cpp LIBS hullopt::gridgen LABELS 
 target_include_directories(test_gridgen PRIVATE ${PROJECT_SOURCE_DIR}/gridgen/src)
 hullopt_test(test_grid_cli SOURCES test_grid_cli.cpp LIBS nlohmann_json::nlohmann_json LABELS gridgen)
 add_dependencies(test_grid_cli hullopt)
+# Design box of Table III: a fast six-design subset, and the full 36-design factorial as `slow`.
+hullopt_test(test_grid_designs SOURCES test_grid_designs.cpp LIBS hullopt::gridgen LABELS gridgen)
+hullopt_test(test_grid_designs_full SOURCES test_grid_designs.cpp LIBS hullopt::gridgen
+  LABELS gridgen slow)
+target_compile_definitions(test_grid_designs_full PRIVATE HULLOPT_DESIGN_BOX_FULL)
