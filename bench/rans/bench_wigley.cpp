@@ -84,7 +84,7 @@ int main(int argc, char** argv) {
       "s, "
       "%.3f s/iteration\n",
       rn, coupling.c_str(), threads, solver.cell_count(), rep.total_iterations,
-      rep.converged ? "yes" : "no", wall, wall / std::max(1, rep.iterations));
+      rep.converged ? "yes" : "no", wall, wall / std::max(1, rep.total_iterations));
   std::printf("C_T %.5e  C_F %.5e  C_P %.5e  C_Y %.2e  C_F0(ITTC) %.5e  1+k %.4f  1-w_n %.4f\n",
               f.ct, f.cf, f.cp, f.total.y(), cf0, f.ct / cf0, wake.mean_axial);
   std::printf("peak RSS %.1f MB (%.0f MB per million cells)\n", mb,
