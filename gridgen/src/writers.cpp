@@ -24,7 +24,21 @@ void write_vts(const StructuredGrid& g, const std::filesystem::path& file) {
                              " 0 " + std::to_string(g.nk - 1);
   out << "<?xml version=\"1.0\"?>\n<VTKFile type=\"StructuredGrid\" version=\"0.1\" "
          "byte_order=\"LittleEndian\">\n"
-      << "<StructuredGrid WholeExtent=\"" << extent << "\">\n<Piece Extent=\"" << extent << "\">\n"
+      << "<StructuredGrid WholeExtent=\"" << extent << "\">\n";
+  // The boundary tags (grid::Boundary values, one per cell face and side) and Lpp travel as
+  // FieldData, so that `hullopt rans` / `selfprop` read the grid back with its boundaries.
+  out << "<FieldData>\n";
+  for (int s = 0; s < 6; ++s) {
+    const auto& tags = g.tags[static_cast<std::size_t>(s)];
+    out << "<DataArray type=\"UInt8\" Name=\"boundary_" << to_string(static_cast<Side>(s))
+        << "\" NumberOfTuples=\"" << tags.size() << "\" format=\"ascii\">\n";
+    for (std::size_t n = 0; n < tags.size(); ++n)
+      out << static_cast<int>(tags[n]) << ((n + 1) % 40 == 0 ? '\n' : ' ');
+    out << "\n</DataArray>\n";
+  }
+  out << "<DataArray type=\"Float64\" Name=\"lpp\" NumberOfTuples=\"1\" format=\"ascii\">" << g.lpp
+      << "</DataArray>\n</FieldData>\n";
+  out << "<Piece Extent=\"" << extent << "\">\n"
       << "<CellData Scalars=\"k_layer\">\n<DataArray type=\"Int32\" Name=\"k_layer\" "
          "format=\"ascii\">\n";
   for (int k = 0; k + 1 < g.nk; ++k)
