@@ -28,6 +28,8 @@ struct RansOptions {
   double wake_x = std::numeric_limits<double>::quiet_NaN();
   double wake_y = 0.0, wake_z = std::numeric_limits<double>::quiet_NaN();
   double wake_radius = 0.0, wake_hub = 0.2;
+  double pressure_relaxation = 1.0;
+  int freeze_eddy_viscosity = 0;
 };
 
 void write_text(const fs::path& file, const std::string& text) {
@@ -53,6 +55,13 @@ void run_rans(const RansOptions& o) {
   if (o.threads < 0) throw UserError("--threads must be >= 0 (0 = all cores)");
   if ((o.rho > 0.0) != (o.u0 > 0.0))
     throw UserError("--rho and --u0 go together (newtons at model scale)");
+  if (!(o.pressure_relaxation > 0.0 && o.pressure_relaxation <= 1.0))
+    throw UserError(
+        "--pressure-relaxation must be in (0, 1]; 0.5 is the robust choice on ship grids");
+  if (o.freeze_eddy_viscosity < 0)
+    throw UserError("--freeze-eddy-viscosity must be >= 0 (0 = never freeze)");
+  s.pressure_relaxation = o.pressure_relaxation;
+  s.eddy_viscosity_freeze = o.freeze_eddy_viscosity;
   s.reynolds = o.rn;
   s.max_iterations = o.iterations;
   s.threads = o.threads;
@@ -202,6 +211,10 @@ void add_rans_commands(CLI::App& app) {
   cmd->add_option("--model", opts->model, "turbulence model: bl (Baldwin-Lomax), sst or laminar");
   cmd->add_option("--iterations", opts->iterations, "maximum iterations (default 2000)");
   cmd->add_option("--threads", opts->threads, "OpenMP threads (0 = all)");
+  cmd->add_option("--pressure-relaxation", opts->pressure_relaxation,
+                  "SIMPLEC pressure relaxation (default 1; 0.5 on ship grids, docs/rans.md)");
+  cmd->add_option("--freeze-eddy-viscosity", opts->freeze_eddy_viscosity,
+                  "stop updating the Baldwin-Lomax eddy viscosity from this iteration (0 = never)");
   cmd->add_option("-o,--output", opts->out, "output folder")->required();
   cmd->add_option("--rho", opts->rho, "density [kg/m^3] for forces in newtons (with --u0)");
   cmd->add_option("--u0", opts->u0, "model speed [m/s] for forces in newtons (with --rho)");
