@@ -87,9 +87,15 @@ TEST(RansCli, BadInputExitsTwoAndWritesNothing) {
       run_cli((dir / "plate.vts").string() + " --model kepsilon -o " + (dir / "o4").string(), &out),
       2)
       << out;
+  EXPECT_EQ(run_cli((dir / "plate.vts").string() + " --pressure-relaxation 1.5 -o " +
+                        (dir / "o6").string(),
+                    &out),
+            2)
+      << out;
+  EXPECT_NE(out.find("--pressure-relaxation"), std::string::npos) << out;
   std::ofstream(dir / "junk.vts")
       << "<VTKFile type=\"StructuredGrid\"><StructuredGrid WholeExtent=\"0 1 0 1 0 1\">";
   EXPECT_EQ(run_cli((dir / "junk.vts").string() + " -o " + (dir / "o5").string(), &out), 2) << out;
-  for (const char* o : {"o1", "o2", "o3", "o4", "o5"})
+  for (const char* o : {"o1", "o2", "o3", "o4", "o5", "o6"})
     EXPECT_FALSE(fs::exists(dir / o / "forces.json")) << o;
 }
