@@ -123,6 +123,10 @@ TEST(StudyConfig, ImpossibleValuesAreErrors) {
       error_of(two_parents() +
                "[[correlation]]\nquantity = \"DHP\"\ncomputed = [1.0, 2.0]\nmeasured = [1.0]\n"),
       "one measured value per computed value"));
+  EXPECT_TRUE(has(error_of(two_parents() + "[rans]\npressure_relaxation = 1.5\n"),
+                  "'rans.pressure_relaxation'"));
+  EXPECT_TRUE(has(error_of(two_parents() + "[rans]\nfreeze_eddy_viscosity = -1\n"),
+                  "'rans.freeze_eddy_viscosity'"));
   EXPECT_TRUE(has(error_of("[design]\nT = [0, 1]\n"), "[[parents]]"));
   EXPECT_TRUE(has(error_of("[[parents]]\nfile = \"a.igs\"\n[design]\nT = [0, 1]\n"),
                   "blending needs two parents"));

@@ -342,6 +342,8 @@ StudyConfig parse_study(const std::string& text, const fs::path& file) {
     s.number("residual_drop", r.residual_drop, 0.0, 1.0, true);
     s.number("force_tolerance", r.force_tolerance, 0.0, 1.0, true);
     s.integer("threads", r.threads, 0, 4096);
+    s.number("pressure_relaxation", r.pressure_relaxation, 0.0, 1.0, true);
+    s.integer("freeze_eddy_viscosity", r.freeze_eddy_viscosity, 0, 10000000);
     s.finish();
   }
   {
@@ -540,7 +542,9 @@ std::string result_defining_json(const StudyConfig& c) {
   j["rans"] = {{"turbulence", r.turbulence},
                {"max_iterations", r.max_iterations},
                {"residual_drop", r.residual_drop},
-               {"force_tolerance", r.force_tolerance}};
+               {"force_tolerance", r.force_tolerance},
+               {"pressure_relaxation", r.pressure_relaxation},
+               {"freeze_eddy_viscosity", r.freeze_eddy_viscosity}};
   j["selfprop"] = {{"max_iterations", c.selfprop.max_iterations},
                    {"thrust_tolerance", c.selfprop.thrust_tolerance},
                    {"rans_iterations", c.selfprop.rans_iterations}};

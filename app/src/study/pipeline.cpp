@@ -295,6 +295,8 @@ TowedResult towed_stage(const StudyConfig& c, const nurbs::HullSurface& hull,
   rs.residual_drop = c.rans.residual_drop;
   rs.force_tolerance = c.rans.force_tolerance;
   rs.threads = c.rans.threads;
+  rs.pressure_relaxation = c.rans.pressure_relaxation;
+  rs.eddy_viscosity_freeze = c.rans.freeze_eddy_viscosity;
   std::vector<rans::IterationRecord> history;
   bool converged = false;
   try {

@@ -77,6 +77,10 @@ struct RansSpec {
   double residual_drop = 1e-4;
   double force_tolerance = 1e-3;
   int threads = 0;  // per evaluation; 0: all cores / workers
+  // Hull grids converge with a relaxed SIMPLEC pressure and the Baldwin-Lomax eddy viscosity
+  // frozen after a number of iterations (docs/rans.md); the solver's own defaults do not.
+  double pressure_relaxation = 0.5;
+  int freeze_eddy_viscosity = 400;  // 0: never freeze
 };
 
 struct SelfPropSpec {
