@@ -1,5 +1,6 @@
 // Blending (Eq. 11) of the generated V and U parents.
 #include <gtest/gtest.h>
+#include "parents.hpp"
 
 #include "hullopt/nurbs/blend.hpp"
 #include "hullopt/nurbs/evaluate.hpp"
@@ -8,11 +9,7 @@
 using namespace hullopt::nurbs;
 
 namespace {
-HullSurface parent(double stern) {
-  TankerParameters p;
-  p.stern = stern;
-  return generate_tanker(p);
-}
+using test::parent;
 }  // namespace
 
 TEST(Blend, EndsReproduceTheParentsBitForBit) {
@@ -30,12 +27,15 @@ TEST(Blend, IsLinearInThePolesAndMatchesTheGeneratorInBetween) {
   for (size_t k = 0; k < v.patches.size(); ++k)
     for (size_t i = 0; i < v.patches[k].surface.poles.size(); ++i)
       EXPECT_LT((half.patches[k].surface.poles[i] -
-                 0.5 * (v.patches[k].surface.poles[i] + u.patches[k].surface.poles[i])).norm(), 1e-15);
+                 0.5 * (v.patches[k].surface.poles[i] + u.patches[k].surface.poles[i]))
+                    .norm(),
+                1e-15);
   // Surface points are affine in the poles: the blended point is the blend of the points.
   for (double a : {0.1, 0.5, 0.9})
     for (double c : {0.2, 0.7}) {
       const Point3 p = point(half.patches[1].surface, a, c);
-      const Point3 q = 0.5 * (point(v.patches[1].surface, a, c) + point(u.patches[1].surface, a, c));
+      const Point3 q =
+          0.5 * (point(v.patches[1].surface, a, c) + point(u.patches[1].surface, a, c));
       EXPECT_LT((p - q).norm(), 1e-14);
     }
   // The fore body of the generated parents is identical, so it stays so.

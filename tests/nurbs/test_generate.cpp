@@ -1,6 +1,7 @@
 // The generated tanker parents: watertight, fair, V and U differing only aft of midship at
 // (nearly) equal displacement, and the requested main dimensions.
 #include <gtest/gtest.h>
+#include "parents.hpp"
 
 #include <cmath>
 
@@ -14,11 +15,7 @@ using namespace hullopt::nurbs;
 
 namespace {
 
-HullSurface parent(double stern) {
-  TankerParameters p;
-  p.stern = stern;
-  return generate_tanker(p);
-}
+using test::parent;
 
 }  // namespace
 

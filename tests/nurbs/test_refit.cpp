@@ -1,5 +1,6 @@
 // Compatible refit onto the common two-patch layout: measured against the original surface.
 #include <gtest/gtest.h>
+#include "parents.hpp"
 
 #include "hullopt/nurbs/blend.hpp"
 #include "hullopt/nurbs/evaluate.hpp"
@@ -9,11 +10,7 @@
 using namespace hullopt::nurbs;
 
 namespace {
-HullSurface parent(double stern) {
-  TankerParameters p;
-  p.stern = stern;
-  return generate_tanker(p);
-}
+using test::parent;
 }  // namespace
 
 TEST(Refit, GeneratedParentsShareTheCommonLayoutAndKeepTheirHydrostatics) {
