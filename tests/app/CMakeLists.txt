@@ -7,6 +7,7 @@ add_dependencies(test_hull_cli hullopt)
 if(TARGET hullopt_study AND TARGET hullopt_optimizer AND TARGET hullopt_zigzag)
   hullopt_test(test_study SOURCES test_study.cpp LIBS hullopt::study LABELS app study)
   hullopt_test(test_verification SOURCES test_verification.cpp LIBS hullopt::study LABELS app study)
+  hullopt_test(test_streamlines SOURCES test_streamlines.cpp LIBS hullopt::study LABELS app study)
   hullopt_test(test_verify_cli SOURCES test_verify_cli.cpp LABELS app study)
   add_dependencies(test_verify_cli hullopt)
   # Runs real studies (a kill -9 and resume among them): about 45 s in Release on 2 cores.

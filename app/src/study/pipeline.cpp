@@ -23,6 +23,7 @@
 #define HULLOPT_STUDY_CFD 1
 #include "hullopt/grid/hull_grid.hpp"
 #include "hullopt/rans/solver.hpp"
+#include "hullopt/study/streamlines.hpp"
 #endif
 #if defined(HULLOPT_STUDY_CFD) && defined(HULLOPT_STUDY_HAVE_SELFPROP) && \
     defined(HULLOPT_SELFPROP_HAVE_RANS) && __has_include("hullopt/selfprop/rans_flow.hpp")
@@ -252,9 +253,45 @@ json history_json(const std::vector<rans::IterationRecord>& h) {
   return j;
 }
 
+// Limiting streamlines on the starboard side for the report: traced along the wall cells'
+// velocity (parallel to the wall shear stress as the wall is approached), seeded on the station
+// nearest x/Lpp 0.6 every other girth face, so they show the after body's flow from the parallel
+// body on; each line as single-precision x, y, z arrays.
+json limiting_streamlines_json(const grid::StructuredGrid& g, const rans::Solver& s) {
+  const auto velocity = s.cell_velocities();
+  const int nfi = g.ni - 1, nfj = g.nj - 1;
+  std::vector<Eigen::Vector3d> wall(velocity.begin(),
+                                    velocity.begin() + static_cast<std::ptrdiff_t>(nfi) * nfj);
+  int seed_i = -1;
+  double nearest = 1e300;
+  const int mid_j = nfj / 2;
+  for (int i = 0; i < nfi; ++i) {
+    const double x = 0.5 * (g.point(i, mid_j, 0).x() + g.point(i + 1, mid_j, 0).x()) / g.lpp;
+    if (std::abs(x - 0.6) < nearest) nearest = std::abs(x - 0.6), seed_i = i;
+  }
+  std::vector<std::array<double, 2>> seeds;
+  for (int j = 0; j < nfj; j += 2) {
+    const Eigen::Vector3d c = study::wall_point(g, seed_i + 0.5, j + 0.5);
+    if (c.y() > 0) seeds.push_back({seed_i + 0.5, j + 0.5});
+  }
+  json lines = json::array();
+  for (const auto& line : study::limiting_streamlines(g, wall, seeds)) {
+    if (line.size() < 2) continue;
+    std::vector<float> x, y, z;
+    for (const auto& p : line) {
+      x.push_back(static_cast<float>(p.x()));
+      y.push_back(static_cast<float>(p.y()));
+      z.push_back(static_cast<float>(p.z()));
+    }
+    lines.push_back({{"x", x}, {"y", y}, {"z", z}});
+  }
+  return lines;
+}
+
 // Surface pressure for the report's pictures: the starboard wall faces' corners (x, y, z) and
 // C_p = 2 p / (rho U0^2) of the wall cell (p = 0 at the outlet; the wall-normal pressure
-// gradient is neglected), as single-precision arrays to keep the file small.
+// gradient is neglected), as single-precision arrays to keep the file small; and the limiting
+// streamlines.
 json surface_json(const grid::StructuredGrid& g, const rans::Solver& s) {
   const auto p = s.cell_pressures();
   const auto dims = s.cell_dims();
@@ -277,7 +314,7 @@ json surface_json(const grid::StructuredGrid& g, const rans::Solver& s) {
   return {
       {"lpp", g.lpp}, {"note", "starboard wall faces: 4 corners each in x, y, z [m]; cp per face"},
       {"x", x},       {"y", y},
-      {"z", z},       {"cp", cp}};
+      {"z", z},       {"cp", cp}, {"streamlines", limiting_streamlines_json(g, s)}};
 }
 
 // Nominal wake over the propeller disk for the report: polar samples of u/U0, v/U0, w/U0.

@@ -315,7 +315,8 @@ json read_json_file(const fs::path& p) {
 }
 
 // Surface pressure of the after body seen from starboard (x/Lpp 0.55..1.03), one panel per
-// shown design, faces painted far side first, coloured by C_p in [-0.3, 0.3].
+// shown design, faces painted far side first, coloured by C_p in [-0.3, 0.3], with the limiting
+// streamlines drawn over it.
 std::string pressure_svg(const StudyResults& r, const std::vector<const DesignRecord*>& ds) {
   std::ostringstream s;
   const double W = 760, ml = 40, mr = 90, mt = 22, mb = 12;
@@ -346,8 +347,8 @@ std::string pressure_svg(const StudyResults& r, const std::vector<const DesignRe
         "font-family=\"sans-serif\" font-size=\"11\">\n",
         W, H);
     s << fmt::format(
-        "<text x=\"{}\" y=\"14\">{}: surface C_p, after body from starboard "
-        "(x/Lpp {}–{})</text>\n",
+        "<text x=\"{}\" y=\"14\">{}: surface C_p and limiting streamlines, after body "
+        "from starboard (x/Lpp {}–{})</text>\n",
         ml, esc(ds[n]->label), x0, x1);
     for (std::size_t f : order) {
       const std::size_t b = 4 * f;
@@ -357,6 +358,19 @@ std::string pressure_svg(const StudyResults& r, const std::vector<const DesignRe
       for (int c = 0; c < 4; ++c) s << fmt::format("{:.1f},{:.1f} ", X(x[b + c]), Z(z[b + c]));
       s << "\"/>\n";
     }
+    // Limiting streamlines over the pressure, clipped to the view.
+    if (j.contains("streamlines"))
+      for (const auto& line : j.at("streamlines")) {
+        const auto lx = line.at("x").get<std::vector<double>>();
+        const auto lz = line.at("z").get<std::vector<double>>();
+        std::string points;
+        for (std::size_t q = 0; q < lx.size() && q < lz.size(); ++q)
+          if (lx[q] / L >= x0 && lx[q] / L <= x1)
+            points += fmt::format("{:.1f},{:.1f} ", X(lx[q]), Z(lz[q]));
+        if (!points.empty())
+          s << "<polyline fill=\"none\" stroke=\"#222\" stroke-width=\"0.7\" points=\"" << points
+            << "\"/>\n";
+      }
     // Colour bar.
     for (int k = 0; k < 20; ++k)
       s << fmt::format("<rect x=\"{}\" y=\"{:.1f}\" width=\"12\" height=\"{:.1f}\" fill=\"{}\"/>\n",
