@@ -20,7 +20,7 @@ struct GridOptions {
   std::string file, out, level = "medium", format, prop;
   std::optional<long> cells;
   double yplus = 1.0, reynolds = 3.11e6;
-  bool report = false, json = false, fv_gate = false;
+  bool report = false, json = false, fv_gate = true;
 };
 
 grid::PropellerDisk parse_prop(const std::string& text) {
@@ -49,7 +49,7 @@ void print_report(const grid::QualityReport& r) {
       r.mean_non_orthogonality_deg, r.severe_non_orthogonal_faces, r.min_face_flatness,
       r.max_face_warp_deg);
   std::printf("finite-volume check (checkMesh's face pyramids): %s\n",
-              r.fv_passed ? "passed" : "FAILED (not in the gate unless --fv-gate)");
+              r.fv_passed ? "passed" : "FAILED");
   for (const auto& f : r.fv_failures) std::printf("  %s\n", f.c_str());
   if (r.propeller_disk_cells) std::printf("propeller disk cells %zu\n", r.propeller_disk_cells);
   std::printf("gate: %s\n", r.passed ? "passed" : "FAILED");
@@ -79,8 +79,9 @@ void add_grid_commands(CLI::App& app) {
                   "Propeller disk x,z,D,hub (m, ship frame): refine the grid there");
   cmd->add_flag("--report", o->report, "Print the quality report");
   cmd->add_flag("--json", o->json, "With --report: print the report as one JSON object");
-  cmd->add_flag("--fv-gate", o->fv_gate,
-                "Make the finite-volume check (OpenFOAM's face pyramids) part of the gate");
+  cmd->add_flag("--fv-gate,!--no-fv-gate", o->fv_gate,
+                "Make the finite-volume check (OpenFOAM's face pyramids) part of the gate "
+                "(default; --no-fv-gate leaves it out)");
   cmd->add_option("--format", o->format,
                   "Output format: vts | plot3d | openfoam (default from the -o extension: .xyz "
                   "plot3d, else vts; openfoam writes a simpleFoam case folder OUT)")

@@ -69,13 +69,12 @@ int main(int argc, char** argv) {
       const auto& r = out.report;
       std::printf(
           "%-7s %-28s %7zu cells  %s  min J %.4f  wall angle max %.2f mean %.3f deg  expansion "
-          "%.3f  neg %zu folded %zu  pyramids %zu (min ratio %.3f) non-orth max %.1f deg  cpu %.2f "
-          "s "
-          "wall %.2f s\n",
+          "%.3f  neg %zu folded %zu  pyramids %zu (min ratio %.3f) non-orth max %.1f deg  first "
+          "layer x%.2f at %zu points  cpu %.2f s wall %.2f s\n",
           lname.c_str(), hname.c_str(), r.cells, r.passed ? "PASS" : "FAIL", r.min_jacobian,
           r.max_wall_angle_deg, r.mean_wall_angle_deg, r.max_expansion_ratio, r.negative_cells,
           r.folded_faces, r.negative_pyramids, r.min_pyramid_ratio, r.max_non_orthogonality_deg,
-          cpu_s() - c0, wall);
+          r.max_first_layer_factor, r.thickened_wall_points, cpu_s() - c0, wall);
       if (!r.passed) {
         ++failed;
         for (const auto& f : r.failures) std::printf("    %s\n", f.c_str());

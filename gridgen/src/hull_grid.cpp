@@ -55,6 +55,16 @@ constexpr int kCapSweeps = 12;         // frontal smoothing sweeps of the polar 
 constexpr int kPolarRings = 3;         // rings next to each pole smoothed by their own spacing
 constexpr int kOuterSweeps = 200;      // Laplace sweeps evening out the outer points
 constexpr double kOuterReach = 0.15;   // marching distance (Lpp) that aims the outer points
+// Finite-volume repair of the near-wall layers (see build_once).
+constexpr int kRepairLayers = 3;        // point layers above the wall checked (cells k 0..2)
+constexpr int kRepairRounds = 8;        // raises of the thickening factor
+constexpr double kThickenStep = 1.25;   // factor per raise on a failing cell's corners
+constexpr double kMaxThicken = 4.0;     // largest local first-cell height / target
+constexpr double kThickenReach = 30.0;  // d_c / y1: wall distance over which it fades
+// The factor spreads over this many rings of neighbours, keeping this share of the excess per
+// ring: the first k edges of one cell must keep similar lengths (unequal ones fail it again).
+constexpr int kSpreadRings = 5;
+constexpr double kSpreadKeep = 0.6;
 
 // Wall distances d_0 = 0 < d_1 = y1 < ... < d_n = total: geometric growth, capped at h_cap while
 // d < d_cap (propeller refinement); the ratio is found by bisection.
@@ -174,8 +184,7 @@ HullGrid build_once(const nurbs::HullSurface& hull, const GridSettings& st, int 
   auto at = [&](int i, int h, int k) -> Point3& {
     return X[static_cast<std::size_t>(i + ni * (h + nh * k))];
   };
-  std::vector<Point3> N = sg.normals, tmp(nhalf), march(nhalf);
-  for (std::size_t n = 0; n < nhalf; ++n) march[n] = sg.points[n];
+  std::vector<Point3> N = sg.normals, tmp(nhalf);
   auto constrain_normal = [&](int i, int h, Point3& n) {
     if (i == 0)
       n = Point3(-1, 0, 0);
@@ -217,8 +226,9 @@ HullGrid build_once(const nurbs::HullSurface& hull, const GridSettings& st, int 
       std::swap(F, tmp);
     }
   };
-  // Pass 1: march every wall point along the progressively smoothed normals.
-  std::vector<Point3> marched(nhalf * static_cast<std::size_t>(nk));
+  // Pass 1: the marching direction of every step at every wall point, along the progressively
+  // smoothed normals (positions follow in march_all).
+  std::vector<Point3> dirs(nhalf * static_cast<std::size_t>(nk), Point3::Zero());
   for (int k = 0; k < nk; ++k) {
     const double dk = d[static_cast<std::size_t>(k)];
     if (k > 0) {
@@ -242,12 +252,114 @@ HullGrid build_once(const nurbs::HullSurface& hull, const GridSettings& st, int 
           const double beta = std::clamp(1.5 - static_cast<double>(nh - 1 - h) / m_wl, 0.0, 1.0);
           dir.z() -= ramp * beta * std::max(0.0, dir.z());
           if (i > 0 && i < ni - 1) dir.normalize();
-          march[n] += dd * dir;
+          dirs[n + nhalf * static_cast<std::size_t>(k)] = dir;
         }
     }
-    std::copy(march.begin(), march.end(),
-              marched.begin() + static_cast<long>(nhalf * static_cast<std::size_t>(k)));
   }
+  // Wall distances per wall point: d_k scaled by f near the wall, d_k (1 + (f - 1) / (1 + d_k /
+  // d_c)), monotone in k, growth ratios never above the global one, the extra distance bounded
+  // by (f - 1) d_c. f = 1 everywhere but where the finite-volume repair below thickens the first
+  // layers under a strongly twisted wall quad.
+  const double d_c = kThickenReach * y1;
+  std::vector<double> thicken(nhalf, 1.0), core(nhalf, 1.0);
+  std::vector<Point3> marched(nhalf * static_cast<std::size_t>(nk));
+  auto march_all = [&](int k_end) {
+    for (std::size_t n = 0; n < nhalf; ++n) {
+      Point3 p = sg.points[n];
+      marched[n] = p;
+      const double f = thicken[n] - 1.0;
+      double prev = 0.0;
+      for (int k = 1; k < k_end; ++k) {
+        const double dk = d[static_cast<std::size_t>(k)];
+        const double dl = f == 0.0 ? dk : dk * (1.0 + f / (1.0 + dk / d_c));
+        p += (dl - prev) * dirs[n + nhalf * static_cast<std::size_t>(k)];
+        prev = dl;
+        marched[n + nhalf * static_cast<std::size_t>(k)] = p;
+      }
+    }
+  };
+  // The near-wall point as the final grid has it (blend weight 0 there, smoothing off).
+  auto wall_layer_point = [&](int i, int h, Point3 p) {
+    if (h == 0) p.y() = 0.0;
+    if (h == nh - 1) p.z() = 0.0;
+    p.z() = std::min(p.z(), 0.0);
+    if (i == 0 || i == ni - 1) p.y() = p.z() = 0.0;
+    return p;
+  };
+  // Finite-volume repair: OpenFOAM's face-pyramid test fails on thin first-layer cells under
+  // wall quads twisted by many first-cell heights whose corner k edges differ in their angle to
+  // the quad (a V keel at the skeg, a bulb shoulder): a side face's fan centroid then lies off
+  // the layer. Thickening the first layers there (docs/grid.md) cures it; the factor is raised
+  // on the failing cells' corners and spread over rings of neighbours with a decaying excess, so
+  // that neighbouring lines keep similar lengths, until the near-wall layers pass.
+  {
+    march_all(std::min(nk, kRepairLayers + 1));
+    StructuredGrid layer;
+    layer.ni = ni;
+    layer.nj = nj;
+    layer.nk = std::min(nk, kRepairLayers + 1);
+    layer.lpp = L;
+    layer.points.resize(static_cast<std::size_t>(ni) * nj * layer.nk);
+    for (int s = 0; s < 6; ++s) layer.fill_tags(static_cast<Side>(s), Boundary::Interior);
+    for (int round = 0; round <= kRepairRounds; ++round) {
+      for (int k = 0; k < layer.nk; ++k)
+        for (int j = 0; j < nj; ++j)
+          for (int i = 0; i < ni; ++i) {
+            const int h = j >= nh - 1 ? j - (nh - 1) : (nh - 1) - j;
+            Point3 p = wall_layer_point(i, h,
+                                        marched[static_cast<std::size_t>(i + ni * h) +
+                                                nhalf * static_cast<std::size_t>(k)]);
+            if (j < nh - 1) p.y() = -p.y();
+            layer.point(i, j, k) = p;
+          }
+      const std::vector<char> valid = pyramid_valid_cells(layer);
+      std::vector<char> raise(nhalf, 0);
+      bool any = false;
+      std::size_t c = 0;
+      for (int k = 0; k + 1 < layer.nk; ++k)
+        for (int j = 0; j + 1 < nj; ++j)
+          for (int i = 0; i + 1 < ni; ++i, ++c) {
+            if (valid[c]) continue;
+            any = true;
+            for (int dj = 0; dj < 2; ++dj)
+              for (int di = 0; di < 2; ++di) {
+                const int jj = j + dj;
+                const int h = jj >= nh - 1 ? jj - (nh - 1) : (nh - 1) - jj;
+                raise[static_cast<std::size_t>(i + di + ni * h)] = 1;
+              }
+          }
+      if (!any || round == kRepairRounds) break;
+      // Raised on the failing corners (from what the spread gave them), then spread afresh from
+      // the raised points only, so the thickened patch stays kSpreadRings wide.
+      for (std::size_t n = 0; n < nhalf; ++n)
+        if (raise[n]) core[n] = std::min(kMaxThicken, std::max(core[n], thicken[n]) * kThickenStep);
+      thicken = core;
+      for (int ring = 0; ring < kSpreadRings; ++ring) {
+        std::vector<double> t2 = thicken;
+        for (int i = 0; i < ni; ++i)
+          for (int h = 0; h < nh; ++h) {
+            const std::size_t n = static_cast<std::size_t>(i + ni * h);
+            auto pull = [&](int ii, int hh) {
+              if (ii < 0 || ii >= ni || hh < 0 || hh >= nh) return;
+              t2[n] = std::max(
+                  t2[n],
+                  1.0 + kSpreadKeep * (thicken[static_cast<std::size_t>(ii + ni * hh)] - 1.0));
+            };
+            pull(i - 1, h), pull(i + 1, h), pull(i, h - 1), pull(i, h + 1);
+            if (h == 0) pull(i, 1);  // the port mirror of the first girth point
+          }
+        thicken.swap(t2);
+      }
+      // A pole is one point: its lines must march alike or the polar line splits.
+      for (int i : {0, ni - 1}) {
+        double m = 1.0;
+        for (int h = 0; h < nh; ++h) m = std::max(m, thicken[static_cast<std::size_t>(i + ni * h)]);
+        for (int h = 0; h < nh; ++h) thicken[static_cast<std::size_t>(i + ni * h)] = m;
+      }
+      march_all(layer.nk);
+    }
+  }
+  march_all(nk);
   // Outer points: the marched point at kOuterReach Lpp, projected onto the spheroid from the
   // nearest point of a spine on the axis between the caps (radial amidships, fanned at the ends).
   int k_q = nk - 1;
@@ -382,6 +494,13 @@ HullGrid build_once(const nurbs::HullSurface& hull, const GridSettings& st, int 
       out.report = r;
     }
   }
+  out.report.max_first_layer_factor = *std::max_element(thicken.begin(), thicken.end());
+  out.report.thickened_wall_points = 0;
+  for (int j = 0; j < nj; ++j)
+    for (int i = 0; i < ni; ++i) {
+      const int h = j >= nh - 1 ? j - (nh - 1) : (nh - 1) - j;
+      if (thicken[static_cast<std::size_t>(i + ni * h)] > 1.0) ++out.report.thickened_wall_points;
+    }
   if (st.propeller) {
     const auto& pd = *st.propeller;
     std::size_t n = 0;

@@ -196,6 +196,22 @@ std::array<double, 6> face_pyramids(const StructuredGrid& g, int i, int j, int k
   return out;
 }
 
+std::vector<char> pyramid_valid_cells(const StructuredGrid& g) {
+  validate_layout(g);
+  const int hand = handedness(g);
+  const double tol = merge_tolerance(g);
+  std::vector<char> ok(g.cell_count(), 1);
+  std::size_t n = 0;
+  for (int k = 0; k + 1 < g.nk; ++k)
+    for (int j = 0; j + 1 < g.nj; ++j)
+      for (int i = 0; i + 1 < g.ni; ++i, ++n) {
+        const CellGeo c = cell_geo(g, i, j, k, hand, tol);
+        for (const auto& f : c.faces)
+          if (f.real && !(pyramid(f, c.centre) > 0)) ok[n] = 0;
+      }
+  return ok;
+}
+
 double cell_volume(const StructuredGrid& g, int i, int j, int k) {
   return raw_volume(g, i, j, k);
 }
@@ -422,6 +438,8 @@ nlohmann::json to_json(const QualityReport& r) {
           {"folded_faces", r.folded_faces},
           {"polar_cells", r.polar_cells},
           {"propeller_disk_cells", r.propeller_disk_cells},
+          {"max_first_layer_factor", r.max_first_layer_factor},
+          {"thickened_wall_points", r.thickened_wall_points},
           {"negative_pyramids", r.negative_pyramids},
           {"min_pyramid_ratio", r.min_pyramid_ratio},
           {"max_non_orthogonality_deg", r.max_non_orthogonality_deg},

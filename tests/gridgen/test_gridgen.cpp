@@ -209,7 +209,7 @@ TEST(FiniteVolume, WedgeCellAtAPolarLineHasPositivePyramids) {
   EXPECT_TRUE(grid::assess_quality(g).fv_passed);
 }
 
-TEST(FiniteVolume, ThinTwistedWallCellFailsThePyramidCheckButNotTheHexahedralGate) {
+TEST(FiniteVolume, ThinTwistedWallCellFailsThePyramidCheckAndTheDefaultGate) {
   const auto g = twisted_wall_cell(1.0);
   auto r = grid::assess_quality(g);
   EXPECT_EQ(r.negative_cells, 0u);  // what the gate measured before: positive Jacobians, volume
@@ -219,16 +219,18 @@ TEST(FiniteVolume, ThinTwistedWallCellFailsThePyramidCheckButNotTheHexahedralGat
   EXPECT_LT(grid::face_pyramids(g, 0, 0, 0)[4], 0.0);  // the wall face (KMin)
   ASSERT_FALSE(r.fv_failures.empty());
   EXPECT_NE(r.fv_failures.front().find("face KMin pyramid volume"), std::string::npos);
-  EXPECT_TRUE(r.passed);  // not in the gate by default
-  grid::QualityLimits strict;
-  strict.face_pyramids_in_gate = true;
-  r = grid::assess_quality(g, strict);
-  EXPECT_FALSE(r.passed);
+  EXPECT_FALSE(r.passed);  // in the gate by default
   EXPECT_THROW(grid::require_passed(r), grid::GridError);
   EXPECT_FALSE(grid::to_json(r)["fv_passed"].get<bool>());
+  EXPECT_FALSE(grid::pyramid_valid_cells(g).front());
+  grid::QualityLimits lenient;
+  lenient.face_pyramids_in_gate = false;
+  r = grid::assess_quality(g, lenient);
+  EXPECT_TRUE(r.passed);  // the hexahedral gate alone
   // The same wall quad under a first layer ten times thicker is a valid finite-volume cell.
   const auto thick = grid::face_pyramids(twisted_wall_cell(10.0), 0, 0, 0);
   for (double v : thick) EXPECT_GT(v, 0.0);
+  EXPECT_TRUE(grid::pyramid_valid_cells(twisted_wall_cell(10.0)).front());
 }
 
 // A quarter circle (radius 1) from the waterline (1, 0) to the keel (0, -1), as points.
@@ -324,9 +326,25 @@ TEST_P(Parents, CoarseGridPassesTheGateWithTheContractTags) {
   EXPECT_EQ(g.tag(Side::KMax, 3, 3), Boundary::FarField);
   EXPECT_EQ(g.tag(Side::JMin, 3, 3), Boundary::Symmetry);
   EXPECT_EQ(g.tag(Side::IMin, 3, 3), Boundary::Polar);
-  // First-cell height: the k = 1 points sit y1 off the wall.
+  // The finite-volume check is in the default gate: no face pyramid of the grid non-positive.
+  EXPECT_TRUE(out.report.fv_passed);
+  EXPECT_EQ(out.report.negative_pyramids, 0u);
+  EXPECT_GT(out.report.min_pyramid_ratio, 0.0);
+  // First-cell height: the k = 1 points sit y1 off the wall, except in the patches thickened for
+  // the finite-volume check (at most 4 y1, on a minority of the wall points).
   const double y1 = grid::first_cell_height(g.lpp, 1.0, 3.11e6);
-  EXPECT_NEAR(out.report.first_cell_height / y1, 1.0, 0.02);
+  std::vector<double> h1;
+  for (int j = 0; j < g.nj; ++j)
+    for (int i = 1; i + 1 < g.ni; ++i)
+      h1.push_back((g.point(i, j, 1) - g.point(i, j, 0)).norm() / y1);
+  std::sort(h1.begin(), h1.end());
+  EXPECT_NEAR(h1[h1.size() / 2], 1.0, 1e-6);  // the median point: exactly the target
+  EXPECT_NEAR(h1.front(), 1.0, 1e-6);
+  EXPECT_LE(h1.back(), 4.0);
+  EXPECT_LE(h1.back(), out.report.max_first_layer_factor * (1.0 + 1e-9));
+  const auto thick = std::count_if(h1.begin(), h1.end(), [](double v) { return v > 1.0 + 1e-6; });
+  EXPECT_LT(static_cast<double>(thick), 0.3 * static_cast<double>(h1.size()));
+  EXPECT_LE(static_cast<std::size_t>(thick), out.report.thickened_wall_points);
   // Symmetry rows on z = 0, port the mirror of starboard, polar lines on the x axis.
   for (int k = 0; k < g.nk; k += 5)
     for (int i = 0; i < g.ni; i += 7) {

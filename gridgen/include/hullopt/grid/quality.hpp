@@ -20,10 +20,11 @@ struct QualityLimits {
   /// the two cell centres must stay below this (90: the centres on the wrong sides of the face).
   double max_non_orthogonality_deg = 90.0;
   /// Whether the finite-volume check (face pyramids, non-orthogonality) is part of `passed`.
-  /// Off by default: the generated coarse grids fail it on the parents' twisted bow and stern
-  /// wall cells (docs/grid.md, "Known failures"); hullopt's own solver works on the hexahedra
-  /// the rest of the gate checks. `hullopt grid --fv-gate` turns it on.
-  bool face_pyramids_in_gate = false;
+  /// On by default: the generated coarse and medium grids pass it (the generator thickens the
+  /// first layers where a twisted wall quad would fail it, docs/grid.md); `hullopt grid
+  /// --no-fv-gate` turns it off (for grids only hullopt's own solver reads, which works on the
+  /// hexahedra the rest of the gate checks).
+  bool face_pyramids_in_gate = true;
 };
 
 struct QualityReport {
@@ -36,6 +37,11 @@ struct QualityReport {
   double first_cell_height = 0.0;  ///< mean wall distance of the first k point (m)
   std::size_t negative_cells = 0, folded_faces = 0, polar_cells = 0;
   std::size_t propeller_disk_cells = 0;
+  /// Set by the hull grid generator: the largest local first-cell height over the target one
+  /// (1: none thickened) and the wall points whose first layers were thickened so that the
+  /// finite-volume check passes there (the local y+ is that factor times the target).
+  double max_first_layer_factor = 1.0;
+  std::size_t thickened_wall_points = 0;
   // Finite-volume validity as OpenFOAM's checkMesh measures it on the polyhedral cells (polar
   // points merged, zero-area faces dropped): face centres and area vectors from the triangle fan
   // about the point average, cell centres from the face-pyramid decomposition. A face pyramid
@@ -73,6 +79,10 @@ double cell_volume(const StructuredGrid& grid, int i, int j, int k);
 /// centre and face geometry as OpenFOAM computes them, relative to the grid's handedness: all
 /// six are positive for a valid finite-volume cell.
 std::array<double, 6> face_pyramids(const StructuredGrid& grid, int i, int j, int k);
+/// Per cell (i fastest, then j, k): 1 when every face pyramid of the cell (zero-area polar
+/// faces skipped) is positive, as face_pyramids measures it; 0 where the finite-volume check
+/// fails on one of its faces.
+std::vector<char> pyramid_valid_cells(const StructuredGrid& grid);
 /// +1 or -1: the sign of the summed cell volumes (the grid's index orientation).
 int handedness(const StructuredGrid& grid);
 
