@@ -2,6 +2,7 @@
 #include <array>
 #include <cmath>
 #include <limits>
+#include <tuple>
 
 #include "hullopt/nurbs/evaluate.hpp"
 #include "hullopt/nurbs/hull.hpp"
@@ -406,6 +407,17 @@ std::array<HullIntegrals, 2> integrate_split(const HullSurface& hull, double x_f
       if (s.knots_u[i + 1] <= s.knots_u[i]) continue;
       for (size_t j = pv; j + 1 < s.knots_v.size() - pv; ++j) {
         if (s.knots_v[j + 1] <= s.knots_v[j]) continue;
+        // Convex hull: a span whose poles all lie above the waterline or outside [x_from, x_to]
+        // holds no point that counts (nothing is skipped that the quadrature would have added).
+        double z_lo = std::numeric_limits<double>::infinity(), x_lo = z_lo, x_hi = -z_lo;
+        for (size_t a = i - pu; a <= i; ++a)
+          for (size_t b = j - pv; b <= j; ++b) {
+            const Point3& q = s.pole(static_cast<int>(a), static_cast<int>(b));
+            z_lo = std::min(z_lo, q.z());
+            x_lo = std::min(x_lo, q.x());
+            x_hi = std::max(x_hi, q.x());
+          }
+        if (z_lo > 0.0 || x_hi < x_from || x_lo > x_to) continue;
         // Patches with few spans get two sub-cells per span and direction (a long span holds more
         // shape than one Gauss rule resolves); finely knotted patches one cell per span.
         const int nu = spans_u < 8 ? 2 : 1, nv = spans_v < 8 ? 2 : 1;
@@ -468,7 +480,7 @@ namespace {
 
 double sectional_area_with(const HullSurface& hull,
                            const std::vector<std::vector<TrimPolygon>>& trims, double x,
-                           int resolution, double chord_tolerance);
+                           int resolution, double chord_tolerance, double* slope = nullptr);
 
 }  // namespace
 
@@ -539,15 +551,23 @@ double parabola_root(const Point3& a, const Point3& m, const Point3& b) {
   return 0.5 * (lo + hi);
 }
 
+// slope (optional): dA/dx. Moving the plane by dx moves the contour within it by −n_x/|n_yz| dx
+// along its outward normal (n the unit surface normal), so dA/dx = −∮ n_x/|n_yz| ds over the hull
+// contour below the waterline (the waterline and the centreplane do not move): trapezoids on the
+// section polygon, enough for Newton steps on A(x).
 double sectional_area_with(const HullSurface& hull,
                            const std::vector<std::vector<TrimPolygon>>& trims, double x,
-                           int resolution, double chord_tolerance) {
+                           int resolution, double chord_tolerance, double* slope) {
   // Green's theorem in the section plane: A = ∮ y n_y ds over the outward-oriented contour; the
   // centreplane (y = 0) and the waterline (n_y = 0) add nothing, so the hull contour suffices.
   // Each chord of the section polygon is replaced by the parabola through its ends and the
   // section point between them (O(h^4) instead of the chord's O(h^2)), so a coarse polygon is
   // accurate.
-  double area = 0.0;
+  double area = 0.0, dadx = 0.0;
+  const auto speed = [](const Point3& n) {
+    const double t = std::hypot(n.y(), n.z());
+    return t > 0.0 ? -n.x() / t : 0.0;
+  };
   for (size_t pi = 0; pi < hull.patches.size(); ++pi) {
     const Surface& s = hull.patches[pi].surface;
     for (const SectionPolyline& pl : plane_section(hull.patches[pi], {{x, 0, 0}, {1, 0, 0}},
@@ -556,28 +576,36 @@ double sectional_area_with(const HullSurface& hull,
         const Point3& a = pl.points[k - 1];
         const Point3& b = pl.points[k];
         if (a.z() > 0 && b.z() > 0) continue;
-        const Point3 m = section_midpoint(s, x, pl.uv[k - 1], pl.uv[k]);
+        // The chord test of the refinement solved this midpoint already.
+        const bool have_mid = k - 1 < pl.midpoints.size() && std::isfinite(pl.midpoints[k - 1].x());
+        const Point3 m =
+            have_mid ? pl.midpoints[k - 1] : section_midpoint(s, x, pl.uv[k - 1], pl.uv[k]);
         // In-plane normal of the segment, oriented like the surface normal.
         const double dy = b.y() - a.y(), dz = b.z() - a.z();
         const Point3 n = pl.normals[k - 1] + pl.normals[k];
         const double orient = Point3(0.0, dz, -dy).dot(n) < 0 ? -1.0 : 1.0;
-        double piece = 0.0;
+        double piece = 0.0, wet = 1.0;
         if (a.z() <= 0 && b.z() <= 0) {
           piece = parabola_y_dz(a, m, b, 1.0);
         } else if (a.z() <= 0) {  // clip at the waterline on the parabola
-          piece = parabola_y_dz(a, m, b, parabola_root(a, m, b));
+          wet = parabola_root(a, m, b);
+          piece = parabola_y_dz(a, m, b, wet);
         } else {
-          piece = -parabola_y_dz(b, m, a, parabola_root(b, m, a));
+          wet = parabola_root(b, m, a);
+          piece = -parabola_y_dz(b, m, a, wet);
         }
         area += orient * piece;
+        if (slope)
+          dadx += 0.5 * (speed(pl.normals[k - 1]) + speed(pl.normals[k])) * wet * (b - a).norm();
       }
   }
+  if (slope) *slope = hull.half_body ? 2.0 * dadx : dadx;
   return hull.half_body ? 2.0 * area : area;
 }
 
 // x where A(x)/A_M falls to 1 - tolerance going from midship towards `outer` (an end of the hull).
 double pmb_edge(const HullSurface& hull, const std::vector<std::vector<TrimPolygon>>& trims,
-                double midship_area, double outer, double tolerance) {
+                double midship_area, double outer, double tolerance, bool midship_full = false) {
   // Parallel middle body: where A(x)/A_M falls to 1 - tol, marching out from midship on coarse
   // sections (1e-7 relative is plenty to tell which side of the threshold a station lies), then
   // Illinois regula falsi on finer ones: A(x) is smooth there.
@@ -586,7 +614,7 @@ double pmb_edge(const HullSurface& hull, const std::vector<std::vector<TrimPolyg
   const auto excess = [&](double x, double chord) {
     return sectional_area_with(hull, trims, x, 4, chord) / midship_area - target;
   };
-  double a = mid, b = outer, fa = excess(mid, 1e-5), fb = 0.0;
+  double a = mid, b = outer, fa = midship_full ? tolerance : excess(mid, 1e-5), fb = 0.0;
   if (fa < 0.0) return mid;
   bool found = false;
   // March first so the root search does not jump over a dip in A(x).
@@ -604,6 +632,36 @@ double pmb_edge(const HullSurface& hull, const std::vector<std::vector<TrimPolyg
     fa = f;
   }
   if (!found) return outer;
+  // Newton with dA/dx from the same section, from the first station outside the parallel middle
+  // body (A(x) is concave there, so the steps approach the root from that side): on coarse
+  // sections to a step of 1e-5 Lpp/2, then on fine ones to 1e-10 Lpp/2 (quadratic: the last
+  // step's error is far below that). Two fine sections where the bracketing search below
+  // needs about ten; it remains the fallback.
+  {
+    const double lo = std::min(mid, outer), hi = std::max(mid, outer);
+    double x = b;
+    bool ok = true;
+    for (const auto& [chord, stop, iterations] :
+         {std::tuple{1e-4, 1e-5, 30}, std::tuple{1e-6, 1e-10, 12}}) {
+      ok = false;
+      for (int it = 0; it < iterations; ++it) {
+        double dadx = 0.0;
+        const double f =
+            sectional_area_with(hull, trims, x, 4, chord, &dadx) / midship_area - target;
+        const double d = dadx / midship_area;
+        if (!(std::abs(d) > 0.0) || !std::isfinite(f)) break;
+        const double step = -f / d;
+        x += step;
+        if (!(x > lo && x < hi)) break;  // left the half body: the bracketing search decides
+        if (std::abs(step) < stop * mid) {
+          ok = true;
+          break;
+        }
+      }
+      if (!ok) break;
+    }
+    if (ok) return x;
+  }
   fa = excess(a, 1e-6);
   fb = excess(b, 1e-6);
   // The coarse march may misjudge a station next to the threshold: move the bracket.
@@ -682,8 +740,9 @@ Hydrostatics hydrostatics(const HullSurface& hull, const HydrostaticsOptions& op
   h.cp_fwd = fwd.volume / (h.midship_area * mid);
   h.cwp_aft = aft.waterplane / (mid * B);
   h.cwp_fwd = fwd.waterplane / (mid * B);
-  h.pmb_x_fwd = pmb_edge(hull, trims, h.midship_area, 0.0, opt.pmb_tolerance);
-  h.pmb_x_aft = pmb_edge(hull, trims, h.midship_area, L, opt.pmb_tolerance);
+  // midship_area is the section at midship itself, so midship counts as full.
+  h.pmb_x_fwd = pmb_edge(hull, trims, h.midship_area, 0.0, opt.pmb_tolerance, true);
+  h.pmb_x_aft = pmb_edge(hull, trims, h.midship_area, L, opt.pmb_tolerance, true);
   h.pmb_fraction_fwd = (mid - h.pmb_x_fwd) / mid;
   h.pmb_fraction_aft = (h.pmb_x_aft - mid) / mid;
   return h;

@@ -219,6 +219,10 @@ std::vector<SectionPolyline> level_section_impl(const Patch& patch, const Level&
         pts.push_back({pl.points[k], pl.normals[k], pl.uv[k]});
       if (pl.closed) pts.push_back(pts.front());
       std::vector<Crossing> refined{pts.front()};
+      // The accepted chords' midpoints on the curve are kept: sectional areas integrate each
+      // chord as the parabola through them, so they need not be solved again.
+      constexpr double nan = std::numeric_limits<double>::quiet_NaN();
+      std::vector<Point3> mids;
       for (size_t k = 1; k < pts.size(); ++k) {
         // Depth-first bisection of the segment pts[k-1] -> pts[k].
         std::vector<std::pair<Crossing, int>> stack{{pts[k], 0}};
@@ -226,12 +230,13 @@ std::vector<SectionPolyline> level_section_impl(const Patch& patch, const Level&
         while (!stack.empty()) {
           auto [b, depth] = stack.back();
           Crossing m;
-          if (depth < 12 && onto_plane(0.5 * (a.uv + b.uv), m) &&
-              (m.point - 0.5 * (a.point + b.point)).norm() > tol) {
+          const bool solved = depth < 12 && onto_plane(0.5 * (a.uv + b.uv), m);
+          if (solved && (m.point - 0.5 * (a.point + b.point)).norm() > tol) {
             stack.back().second = depth + 1;
             stack.emplace_back(m, depth + 1);
             continue;
           }
+          mids.push_back(solved ? m.point : Point3(nan, nan, nan));
           refined.push_back(b);
           a = b;
           stack.pop_back();
@@ -246,6 +251,7 @@ std::vector<SectionPolyline> level_section_impl(const Patch& patch, const Level&
         pl.normals.push_back(c.normal);
         pl.uv.push_back(c.uv);
       }
+      pl.midpoints = std::move(mids);
     }
   return out;
 }

@@ -19,6 +19,9 @@ struct SectionPolyline {
   std::vector<Point3> points;
   std::vector<Point3> normals;
   std::vector<Point2> uv;
+  // With refinement: the curve point between points k and k+1 (the parameter midpoint solved onto
+  // the plane, as the chord test found it), NaN where it was not solved; empty without refinement.
+  std::vector<Point3> midpoints;
   bool closed = false;
 };
 
