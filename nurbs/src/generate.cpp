@@ -5,6 +5,7 @@
 #include <numbers>
 #include <stdexcept>
 #include <string>
+#include <tuple>
 
 #include "hullopt/nurbs/fit.hpp"
 #include "hullopt/nurbs/measure.hpp"
@@ -91,11 +92,20 @@ struct Shape {
   // `round` blends a fine end (F) with a round one (√F, bulb nose or boss). Stations crowd
   // towards the ends quadratically in u, so both F and √F are smooth in u there: no fractional
   // powers for the fit to ring on.
-  [[nodiscard]] static double run(double s, double m, double round) {
+  // run_parts gives the two terms apart: (1 − w) F and w √F.
+  [[nodiscard]] static std::pair<double, double> run_parts(double s, double m, double round) {
     s = std::clamp(s, 0.0, 1.0);
     const double f = 1.0 - std::pow(1.0 - s, m);
     const double w = round * std::exp(-(s / 0.08) * (s / 0.08));  // roundness only near the end
-    return (1.0 - w) * f + w * std::sqrt(f);
+    return {(1.0 - w) * f, w * std::sqrt(f)};
+  }
+  [[nodiscard]] static double run(double s, double m, double round) {
+    const auto [fine, rounded] = run_parts(s, m, round);
+    return fine + rounded;
+  }
+  // The section family Y(ζ) = (1 - ζ^p)^(1/q).
+  [[nodiscard]] static double family(double zeta, double p, double q) {
+    return std::pow(std::max(0.0, 1.0 - std::pow(zeta, p)), 1.0 / q);
   }
 
   // Point of the section family Y = (1 - ζ^p)^(1/q) (Y = y/b, ζ = -z/T) on the ray at polar
@@ -118,7 +128,7 @@ struct Shape {
     // x depends on the height (end profiles) and the height on the section exponents at x:
     // fixed-point sweeps settle both, to round-off (four sweeps left points near the stern, where
     // the profile is steep in z, off the shape by up to 1e-3 of the station area).
-    double x = 0.5 * L, z = 0.0, Y = 1.0, factor = 1.0;
+    double x = 0.5 * L, z = 0.0, Y = 1.0, factor = 1.0, fine = 1.0, rounded = 0.0, Y_boss = 1.0;
     for (int sweep = 0; sweep < 100; ++sweep) {
       const double x_before = x;
       const auto [p, q] = exponents(x, patch == 0 ? 0.0 : P.stern);
@@ -126,8 +136,11 @@ struct Shape {
         const auto [Yp, zeta] = section_point(phi, p, q);
         Y = Yp;
         z = -T * zeta;
+        // The boss is the V parent's at every stern (see aft_breadth).
+        const auto [pv, qv] = exponents(x, 0.0);
+        Y_boss = pv == p && qv == q ? Y : family(zeta, pv, qv);
       } else {
-        Y = 1.0;
+        Y = Y_boss = 1.0;
         z = P.freeboard * T * (v - kWaterlineGirth) / (1.0 - kWaterlineGirth);
       }
       const double zl = std::min(z, 0.0);  // above the waterline the hull is wall-sided
@@ -138,38 +151,51 @@ struct Shape {
       } else {
         const double x0 = 0.5 * L, x1 = stern_end(zl);
         x = x0 + (x1 - x0) * std::sin(0.5 * pi * u);
-        factor = run((x1 - x) / (x1 - P.pmb_aft * L), P.run_fullness, boss(zl));
+        std::tie(fine, rounded) =
+            run_parts((x1 - x) / (x1 - P.pmb_aft * L), P.run_fullness, boss(zl));
       }
       if (sweep > 0 && std::abs(x - x_before) <= 1e-13 * L) break;
     }
-    double b = 0.5 * B * factor;
-    if (patch == 1) b *= area_compensation(x);
-    return {x, b * Y, z};
+    if (patch == 0) return {x, 0.5 * B * factor * Y, z};
+    const double c = area_compensation(x);
+    // Same family for run and boss (the V parent, and every stern forward of the after body's
+    // blend): the product as it always was, so the V parent is bit for bit what it was.
+    if (Y_boss == Y) return {x, 0.5 * B * (c * fine + rounded) * Y, z};
+    return {x, 0.5 * B * aft_breadth(fine, rounded, Y, Y_boss, c), z};
   }
 
-  // Waterline factor of the after body at x and height z <= 0 (0 aft of the stern profile).
-  [[nodiscard]] double aft_factor(double x, double z) const {
-    const double x1 = stern_end(z);
-    return run((x1 - x) / (x1 - P.pmb_aft * L), P.run_fullness, boss(z));
+  // Half-breadth over B/2 of the after body: the fine run F (1 − w) on the stern's section family
+  // Y, scaled by the area compensation c, plus the boss roundness w √F on the V family: the
+  // propeller boss (a narrow bulge at shaft height) is the same for every stern. Taking the boss
+  // through U's full section family made it 2.2 times as wide at shaft height, and c(x), which
+  // then had to take that out again, dipped and rose by 15 % over the boss stations (x/Lpp
+  // 0.955–0.97): U's closing waterline at z/T −0.1, scaled by c, had two spurious inflections.
+  [[nodiscard]] static double aft_breadth(double fine, double rounded, double Y, double Y_boss,
+                                          double c) {
+    return c * fine * Y + rounded * Y_boss;
   }
-  // ∫₀¹ factor(x, -Tζ) Y(ζ) dζ: sectional area of station x over B T for a stern parameter,
-  // before compensation. ζ = 1 - t² resolves the steep bilge end of the section family.
+  // ∫₀¹ F (1 − w) Y dζ at station x for a stern parameter: the part of the sectional area (over
+  // B T) that the compensation scales; the boss part is the same at every stern. ζ = 1 - t²
+  // resolves the steep bilge end of the section family.
   [[nodiscard]] double station_area(double x, double stern) const {
     const auto [p, q] = exponents(x, stern);
     const auto f = [&](double t) {
       const double zeta = 1.0 - t * t;
-      const double Y = std::pow(std::max(0.0, 1.0 - std::pow(zeta, p)), 1.0 / q);
-      return aft_factor(x, -T * zeta) * Y * 2.0 * t;
+      const double z = -T * zeta, x1 = stern_end(z);
+      const double fine_part =
+          run_parts((x1 - x) / (x1 - P.pmb_aft * L), P.run_fullness, boss(z)).first;
+      return fine_part * family(zeta, p, q) * 2.0 * t;
     };
     return adaptive_gauss(f, 0.0, 1.0, 1e-11);
   }
-  // Breadth scale that gives station x the area of the V stern (stern 0, the reference) at every
-  // stern parameter: a U section gets a narrower waterline. The waterline factor varies with
-  // height through the end profile, so the ratio is the station's own area integral, not the
-  // section family's area fraction. (A middle reference, stern 0.5, widens V and makes U's stern
-  // fuller; the coarse grid's gate then fails near x/Lpp 0.97 on U.)
-  // Tabulated along x (two integrals per surface point would dominate the generator's time) and
-  // interpolated by cubic Lagrange (the table's error is far below the fit's).
+  // Scale c of the fine run's breadth that gives station x the area of the V stern (stern 0, the
+  // reference) at every stern parameter: a U section gets a narrower waterline. The boss part is
+  // common, so c is the ratio of the fine parts' area integrals (station_area). The waterline
+  // factor varies with height through the end profile, so the ratio is the station's own area
+  // integral, not the section family's area fraction. (A middle reference, stern 0.5, widens V and
+  // makes U's stern fuller; the coarse grid's gate then fails near x/Lpp 0.97 on U.) Tabulated
+  // along x (two integrals per surface point would dominate the generator's time) and interpolated
+  // by cubic Lagrange (the table's error is far below the fit's).
   [[nodiscard]] double area_compensation(double x) const {
     if (x <= P.pmb_aft * L || compensation.empty()) return 1.0;  // one section at every stern
     const double t = (x - P.pmb_aft * L) / compensation_step;

@@ -78,8 +78,10 @@ TEST(Generate, VAndUDifferOnlyAftWithNearlyEqualDisplacement) {
 // The stern parameter keeps every station's area (the V parent's): the compensation is the
 // station's own area integral (the waterline factor varies with height through the end profile),
 // so V and U measured by the hydrostatics code agree. The section-family factor it replaced left
-// U 0.22 % short in displacement and 1.1 % short in area at x/Lpp 0.90. What remains aft of 0.9
-// is the least-squares fit's error on the steep stern features (about 1e-3 of A_M).
+// U 0.22 % short in displacement and 1.1 % short in area at x/Lpp 0.90. With the boss common to
+// all sterns (the compensation scales the fine run only) the stations agree to 4e-6 of their own
+// area up to 0.90 and 1e-4 of A_M everywhere (measured); before, U's fat boss left up to 1.2e-2
+// of the station's area (1.1e-3 of A_M) for the fit to miss aft of 0.9.
 TEST(Generate, VAndUHaveEqualSectionalAreas) {
   const HullSurface v = parent(0.0), u = parent(1.0);
   const Hydrostatics hv = hydrostatics(v), hu = hydrostatics(u);
@@ -90,9 +92,12 @@ TEST(Generate, VAndUHaveEqualSectionalAreas) {
     const double xf = 0.7 + 0.025 * k;
     const double av = sectional_area(v, xf * v.lpp), au = sectional_area(u, xf * v.lpp);
     if (xf <= 0.9 + 1e-9) {
+      EXPECT_LT(std::abs(au - av), 1e-4 * av) << "x/Lpp " << xf;
+    }
+    if (xf <= 0.95 + 1e-9) {
       EXPECT_LT(std::abs(au - av), 1e-3 * av) << "x/Lpp " << xf;
     }
-    EXPECT_LT(std::abs(au - av), 2e-3 * am) << "x/Lpp " << xf;
+    EXPECT_LT(std::abs(au - av), 3e-4 * am) << "x/Lpp " << xf;
   }
 }
 
@@ -100,20 +105,14 @@ TEST(Generate, FairWaterlinesAndSections) {
   for (double stern : {0.0, 0.5, 1.0}) {
     const HullSurface h = parent(stern);
     const double L = h.lpp, T = h.draft;
-    // Waterlines: at most 2 inflections forward of x/Lpp 0.97. Aft of it the U parent's closing
-    // waterline at z/T -0.1 crosses the steep counter step of the stern profile, where the
-    // equal-area compensation changes fast along x: 4 there (open defect, as the stations below).
+    // Waterlines: at most 2 inflections over the whole length, stern included. (Until the boss
+    // was made common to all sterns, U's closing waterline at z/T -0.1 had 4 aft of x/Lpp 0.97:
+    // the area compensation dipped and rose by 15 % over the boss stations.)
     for (double zf : {-0.9, -0.7, -0.5, -0.3, -0.1}) {
       for (const Patch& p : h.patches)
-        for (const auto& pl : plane_section(p, {{0, 0, zf * T}, {0, 0, 1}}, 16)) {
-          std::vector<Point3> fwd;
-          for (const Point3& q : pl.points)
-            if (q.x() <= 0.97 * L) fwd.push_back(q);
-          EXPECT_LE(curvature_sign_changes(fwd, 2, 0.01, 0.005 * L), 2)
+        for (const auto& pl : plane_section(p, {{0, 0, zf * T}, {0, 0, 1}}, 16))
+          EXPECT_LE(curvature_sign_changes(pl.points, 2, 0.01, 0.005 * L), 2)
               << "waterline z/T " << zf << " stern " << stern;
-          EXPECT_LE(curvature_sign_changes(pl.points, 2, 0.01, 0.005 * L), 4)
-              << "waterline z/T " << zf << " stern " << stern;
-        }
     }
     // Stations up to x/Lpp 0.85: aft of it (heel, boss, counter) the stepped stern profile makes
     // the sections wavy (8 inflections at 0.92); that region is a known open defect (issue 2 note).

@@ -198,19 +198,12 @@ TEST(Modify, FairOverTheWholeDesignBox) {
         const double L = h.lpp, T = h.draft;
         const std::string what = "T " + std::to_string(t) + " dCp " + std::to_string(dcp) +
                                  " dLp " + std::to_string(dlp);
-        // test_generate's limits: 2 forward of x/Lpp 0.97, 4 in all (U's closing waterline at
-        // z/T -0.1 over the counter step, an open defect of the stern profile).
-        for (double zf : {-0.9, -0.5, -0.1})
+        // test_generate's limit: at most 2 inflections along every waterline, stern included.
+        for (double zf : {-0.9, -0.5, -0.3, -0.1})
           for (const Patch& p : h.patches)
-            for (const auto& pl : plane_section(p, {{0, 0, zf * T}, {0, 0, 1}}, 16)) {
-              std::vector<Point3> fwd;
-              for (const Point3& q : pl.points)
-                if (q.x() <= 0.97 * L) fwd.push_back(q);
-              EXPECT_LE(curvature_sign_changes(fwd, 2, 0.01, 0.005 * L), 2)
+            for (const auto& pl : plane_section(p, {{0, 0, zf * T}, {0, 0, 1}}, 16))
+              EXPECT_LE(curvature_sign_changes(pl.points, 2, 0.01, 0.005 * L), 2)
                   << what << " waterline z/T " << zf;
-              EXPECT_LE(curvature_sign_changes(pl.points, 2, 0.01, 0.005 * L), 4)
-                  << what << " waterline z/T " << zf;
-            }
         for (double xf : {0.7, 0.78, 0.85})
           for (const Patch& p : h.patches)
             for (const auto& pl : plane_section(p, {{xf * L, 0, 0}, {1, 0, 0}}, 16)) {
