@@ -1,5 +1,6 @@
 // Time of one design evaluation's geometry, as a study runs it thousands of times: blend of the
-// generated V and U parents, section shift, hydrostatics of the result; and the pieces.
+// generated V and U parents, section shift, hydrostatics of the result; and the pieces; then the
+// same on the compatible-refit layout.
 #include <cstdio>
 #include <ctime>
 #include <functional>
@@ -7,6 +8,7 @@
 #include "hullopt/nurbs/blend.hpp"
 #include "hullopt/nurbs/generate.hpp"
 #include "hullopt/nurbs/modify_hull.hpp"
+#include "hullopt/nurbs/refit.hpp"
 
 using namespace hullopt::nurbs;
 
@@ -63,5 +65,23 @@ int main() {
   std::printf("  evaluate_design            %8.3f ms\n", time_ms(reps, [&] {
                 sink = evaluate_design(parents, design, ref).hydrostatics.volume;
               }));
+  // The same design on the compatible-refit layout (what a blend with a shipyard file runs on):
+  // the generated parents refit onto it exactly, so only the pole count differs.
+  for (const auto& [pu, pv] : {std::pair{111, 63}, std::pair{57, 33}}) {
+    RefitLayout layout;
+    layout.poles_u = pu;
+    layout.poles_v = pv;
+    const HullSurface rv = refit(v, layout), ru = refit(u, layout);
+    const Parents refit_parents{&rv, &ru};
+    const Reference refit_ref = make_reference(rv);
+    std::printf("refit layout %d x %d poles per patch:\n", pu, pv);
+    std::printf("  refit (one generated parent) %8.1f ms\n",
+                time_ms(1, [&] { sink = refit(v, layout).lpp; }));
+    std::printf("  modify + hydrostatics      %8.3f ms\n",
+                time_ms(reps, [&] { sink = hydrostatics(modify(refit_parents, design)).volume; }));
+    std::printf("  evaluate_design            %8.3f ms\n", time_ms(reps, [&] {
+                  sink = evaluate_design(refit_parents, design, refit_ref).hydrostatics.volume;
+                }));
+  }
   return 0;
 }
