@@ -255,7 +255,7 @@ json history_json(const std::vector<rans::IterationRecord>& h) {
 
 // Limiting streamlines on the starboard side for the report: traced along the wall cells'
 // velocity (parallel to the wall shear stress as the wall is approached), seeded on the station
-// nearest x/Lpp 0.6 every other girth face, so they show the after body's flow from the parallel
+// nearest x/Lpp 0.6 on every girth face, so they show the after body's flow from the parallel
 // body on; each line as single-precision x, y, z arrays.
 json limiting_streamlines_json(const grid::StructuredGrid& g, const rans::Solver& s) {
   const auto velocity = s.cell_velocities();
@@ -270,7 +270,7 @@ json limiting_streamlines_json(const grid::StructuredGrid& g, const rans::Solver
     if (std::abs(x - 0.6) < nearest) nearest = std::abs(x - 0.6), seed_i = i;
   }
   std::vector<std::array<double, 2>> seeds;
-  for (int j = 0; j < nfj; j += 2) {
+  for (int j = 0; j < nfj; ++j) {
     const Eigen::Vector3d c = study::wall_point(g, seed_i + 0.5, j + 0.5);
     if (c.y() > 0) seeds.push_back({seed_i + 0.5, j + 0.5});
   }
