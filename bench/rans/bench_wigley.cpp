@@ -46,7 +46,7 @@ int main(int argc, char** argv) {
     ws.n_down = std::atoi(argv[14]);
   }
   if (argc > 15) s.bl_peak_drop = std::atof(argv[15]);
-  if (argc > 16) s.eddy_viscosity_relaxation = std::atof(argv[16]);
+  if (argc > 16) s.eddy_viscosity_relaxation = s.bl_relaxation = std::atof(argv[16]);
   if (argc > 17) s.eddy_viscosity_freeze = std::atoi(argv[17]);
   const auto g = hr::test::wigley(ws);
   hr::Solver solver(g, s);

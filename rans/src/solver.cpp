@@ -564,6 +564,10 @@ Solver::Solver(const grid::StructuredGrid& grid, Settings settings)
     throw SetupError("velocity_relaxation must be in (0, 1]");
   if (!(settings.pressure_relaxation > 0.0 && settings.pressure_relaxation <= 1.0))
     throw SetupError("pressure_relaxation must be in (0, 1]");
+  if (!(settings.bl_relaxation > 0.0 && settings.bl_relaxation <= 1.0))
+    throw SetupError("bl_relaxation must be in (0, 1]");
+  if (!(settings.bl_peak_band >= 0.0 && settings.bl_peak_band < 0.5))
+    throw SetupError("bl_peak_band must be in [0, 0.5)");
   if (settings.threads < 0) throw SetupError("threads must be >= 0 (0 = all)");
   if (settings.model == TurbulenceModel::KOmegaSST) {
     if (!(settings.sst_freestream_intensity > 0.0 && settings.sst_freestream_intensity <= 0.2))

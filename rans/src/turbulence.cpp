@@ -63,6 +63,10 @@ double vorticity(const Eigen::Matrix3d& g) {
   return std::sqrt(wx * wx + wy * wy + wz * wz);
 }
 
+struct Candidate {
+  double weight = 0.0, ymax = 0.0, fmax = 0.0, fwake = 0.0;
+};
+
 double friction_velocity(const Mesh& m, const WallLine& L, const std::vector<Eigen::Vector3d>& U,
                          double nu) {
   const Eigen::Vector3d& u = U[L.first];
@@ -83,7 +87,8 @@ void baldwin_lomax(const Mesh& m, const WallLines& lines, const std::vector<Eige
     const auto n = static_cast<long>(group.size());
 #pragma omp parallel num_threads(threads_for(nc, threads))
     {
-      std::vector<double> y, om, fv;
+      std::vector<double> y, om, fv, um;
+      std::vector<Candidate> cand;
 #pragma omp for schedule(static)
       for (long l = 0; l < n; ++l) {
         const WallLine& L = group[static_cast<std::size_t>(l)];
@@ -100,48 +105,91 @@ void baldwin_lomax(const Mesh& m, const WallLines& lines, const std::vector<Eige
         // bl_search_fraction of the line's length nor bl_max_distance (so it cannot lock onto the
         // wake behind the stern or reach the wall on the other side).
         const double ysearch = std::min(s.bl_search_fraction * y.back(), s.bl_max_distance);
-        double fmax = 0.0, ymax = 0.0, umax = 0.0, umin = 1e300;
-        int tmax = -1, tlast = -1;
         fv.resize(static_cast<std::size_t>(L.count));
+        um.resize(static_cast<std::size_t>(L.count));
+        int tend = -1;
         for (int t = 0; t < L.count && (t < 3 || y[static_cast<std::size_t>(t)] <= ysearch); ++t) {
+          const auto ut = static_cast<std::size_t>(t);
           const auto c = static_cast<std::size_t>(static_cast<long>(L.first) + t * L.step);
-          const double yp = y[static_cast<std::size_t>(t)] * utau / nu;
+          const double yp = y[ut] * utau / nu;
           const double damp = L.wake ? 1.0 : 1.0 - std::exp(-yp / kAplus);
-          const double F = y[static_cast<std::size_t>(t)] * om[static_cast<std::size_t>(t)] * damp;
-          fv[static_cast<std::size_t>(t)] = F;
-          tlast = t;
-          umax = std::max(umax, U[c].norm());
-          umin = std::min(umin, U[c].norm());
-          if (F > fmax) {
-            fmax = F;
-            ymax = y[static_cast<std::size_t>(t)];
-            tmax = t;
-          } else if (F < s.bl_peak_drop * fmax) {
-            break;
-          }
+          fv[ut] = y[ut] * om[ut] * damp;
+          um[ut] = U[c].norm();
+          tend = t;
         }
-        // The peak from the parabola through the largest F and its two neighbours, so y_max and
-        // F_max move continuously with the flow instead of jumping from cell to cell (the jumps
-        // kept the momentum residual of hull grids from converging).
-        if (tmax > 0 && tmax < tlast) {
-          const auto t0 = static_cast<std::size_t>(tmax);
-          const double ya = y[t0 - 1], yb = y[t0], yc = y[t0 + 1];
-          const double fa = fv[t0 - 1], fb = fv[t0], fc = fv[t0 + 1];
-          const double den = (ya - yb) * (ya - yc) * (yb - yc);
-          const double A = (yc * (fb - fa) + yb * (fa - fc) + ya * (fc - fb)) / den;
-          const double B = (yc * yc * (fa - fb) + yb * yb * (fc - fa) + ya * ya * (fb - fc)) / den;
-          if (A < 0.0) {
-            const double yv = std::clamp(-B / (2.0 * A), ya, yc);
-            const double Cc = fa - A * ya * ya - B * ya;
-            ymax = yv;
-            fmax = std::max(fb, A * yv * yv + B * yv + Cc);
+        // The rule is applied softly: a peak whose following dip bottoms out at r F_peak ends the
+        // search with weight 1 - ramp(r) (ramp 0 below bl_peak_drop - bl_peak_band, 1 above
+        // bl_peak_drop + bl_peak_band), and the outer nu_t blends the candidates' profiles. With a
+        // hard threshold the peak of a separated near-wall layer at the stern, whose dip hovers
+        // near 0.9, switched the whole line's outer nu_t on and off between iterations, and the
+        // momentum residual stalled at ~1e-3 on hull grids (docs/rans.md).
+        cand.clear();
+        double remaining = 1.0, fmax = 0.0;
+        for (int t = 0; t <= tend && remaining > 0.0; ++t) {
+          const auto ut = static_cast<std::size_t>(t);
+          if (!(fv[ut] > fmax)) continue;
+          fmax = fv[ut];
+          if (t < tend && !(fv[ut + 1] < fmax)) continue;  // not a peak
+          // The dip after this peak: its lowest F until F exceeds the peak again (or the end),
+          // and the furthest cell the hard rule would have searched (for U_max).
+          double fdip = fmax;
+          int tb = tend;
+          bool rises = false;
+          for (int q = t + 1; q <= tend; ++q) {
+            const double f = fv[static_cast<std::size_t>(q)];
+            if (f > fmax) {
+              rises = true;
+              break;
+            }
+            fdip = std::min(fdip, f);
+            if (tb == tend && f < s.bl_peak_drop * fmax) tb = q;
           }
+          double stop = 1.0;
+          if (rises) {
+            const double r = fdip / fmax;
+            const double lo = s.bl_peak_drop - s.bl_peak_band, hi = s.bl_peak_drop + s.bl_peak_band;
+            const double x = hi > lo ? std::clamp((r - lo) / (hi - lo), 0.0, 1.0)
+                                     : (r < s.bl_peak_drop ? 0.0 : 1.0);
+            stop = 1.0 - x * x * (3.0 - 2.0 * x);
+          }
+          // A peak in the viscous sublayer (the reversed-flow layer under a separated stern flow,
+          // y+ below 1) is not the edge of a boundary layer: its weight is damped like the
+          // mixing length, else the line's outer nu_t hung on the depth of a sublayer dip.
+          if (!L.wake) stop *= 1.0 - std::exp(-y[ut] * utau / (nu * kAplus));
+          if (stop <= 0.0) continue;
+          Candidate cd;
+          cd.weight = remaining * stop;
+          remaining *= 1.0 - stop;
+          cd.ymax = y[ut];
+          cd.fmax = fmax;
+          // The peak from the parabola through the peak and its two neighbours, so y_max and
+          // F_max move continuously with the flow instead of jumping from cell to cell.
+          if (t > 0 && t < tend) {
+            const double ya = y[ut - 1], yb = y[ut], yc = y[ut + 1];
+            const double fa = fv[ut - 1], fb = fv[ut], fc = fv[ut + 1];
+            const double den = (ya - yb) * (ya - yc) * (yb - yc);
+            const double A = (yc * (fb - fa) + yb * (fa - fc) + ya * (fc - fb)) / den;
+            const double B =
+                (yc * yc * (fa - fb) + yb * yb * (fc - fa) + ya * ya * (fb - fc)) / den;
+            if (A < 0.0) {
+              const double yv = std::clamp(-B / (2.0 * A), ya, yc);
+              const double Cc = fa - A * ya * ya - B * ya;
+              cd.ymax = yv;
+              cd.fmax = std::max(fb, A * yv * yv + B * yv + Cc);
+            }
+          }
+          double umax = 0.0, umin = 1e300;
+          for (int q = 0; q <= tb; ++q) {
+            umax = std::max(umax, um[static_cast<std::size_t>(q)]);
+            umin = std::min(umin, um[static_cast<std::size_t>(q)]);
+          }
+          const double udif = L.wake ? umax - umin : umax;  // min |U| = 0 at a wall
+          if (cd.fmax > 0.0)
+            cd.fwake =
+                L.wake ? s.bl_cwk * cd.ymax * udif * udif / cd.fmax
+                       : std::min(cd.ymax * cd.fmax, s.bl_cwk * cd.ymax * udif * udif / cd.fmax);
+          cand.push_back(cd);
         }
-        const double udif = L.wake ? umax - umin : umax;  // min |U| = 0 at a wall
-        double fwake = 0.0;
-        if (fmax > 0.0)
-          fwake = L.wake ? s.bl_cwk * ymax * udif * udif / fmax
-                         : std::min(ymax * fmax, s.bl_cwk * ymax * udif * udif / fmax);
         bool outer = false;
         for (int t = 0; t < L.count; ++t) {
           const auto c = static_cast<std::size_t>(static_cast<long>(L.first) + t * L.step);
@@ -149,9 +197,11 @@ void baldwin_lomax(const Mesh& m, const WallLines& lines, const std::vector<Eige
           const double yp = yy * utau / nu;
           const double mix = kKappa * yy * (1.0 - std::exp(-yp / kAplus));
           const double inner = mix * mix * om[static_cast<std::size_t>(t)];
-          const double r = ymax > 0.0 ? kCkleb * yy / ymax : 0.0;
-          const double kleb = 1.0 / (1.0 + 5.5 * std::pow(r, 6));
-          const double outv = kK * kCcp * fwake * kleb;
+          double outv = 0.0;
+          for (const Candidate& cd : cand) {
+            const double r = cd.ymax > 0.0 ? kCkleb * yy / cd.ymax : 0.0;
+            outv += cd.weight * kK * kCcp * cd.fwake / (1.0 + 5.5 * std::pow(r, 6));
+          }
           if (!outer && (L.wake || (inner >= outv && t > 0))) outer = true;
           const double v = outer ? outv : inner;
           if (yy < best[c]) {
@@ -162,7 +212,7 @@ void baldwin_lomax(const Mesh& m, const WallLines& lines, const std::vector<Eige
       }
     }
   }
-  const double w = s.eddy_viscosity_relaxation;
+  const double w = s.bl_relaxation;
 #pragma omp parallel for num_threads(threads_for(nc, threads)) schedule(static)
   for (std::size_t c = 0; c < nc; ++c) nut[c] = (1.0 - w) * nut[c] + w * fresh[c];
 }

@@ -65,10 +65,14 @@ struct Settings {
   double pressure_tolerance =
       0.05;  ///< relative residual drop of the pressure correction per iteration
   int pressure_max_iterations = 30;
-  double eddy_viscosity_relaxation = 0.5;
-  /// Hold nu_t fixed from this iteration on (0 = update every iteration). Baldwin-Lomax's F_max
-  /// search jumps between grid cells in the near wake, which keeps the momentum residual of a
-  /// ship double body at ~3e-3; with nu_t frozen the rest converges to the stop criterion.
+  double eddy_viscosity_relaxation = 0.5;  ///< SST's nu_t between iterations
+  /// Baldwin-Lomax's nu_t between iterations: the outer layer hangs on F_max, whose first-peak
+  /// choice in the separated stern flow is steep in the flow; 0.5 kept hull grids oscillating at
+  /// residuals ~4e-4 even with the soft rule below, 0.2 converges them (docs/rans.md).
+  double bl_relaxation = 0.2;
+  /// Hold nu_t fixed from this iteration on (0 = update every iteration). Hull grids converge
+  /// without it since Baldwin-Lomax's first-peak rule is soft (bl_peak_band, bl_relaxation); the
+  /// analytic Wigley grid's sheet still needs it.
   int eddy_viscosity_freeze = 0;
 
   // Baldwin-Lomax (physics.md §5; AIAA 78-257). C_wk: the published 0.25 (CFL3D uses 1.0).
@@ -78,6 +82,9 @@ struct Settings {
   double bl_max_distance = 0.2;  ///< ... and at most this far from the wall (on L)
   double bl_peak_drop =
       0.9;  ///< first-maximum rule: stop at the first peak F falls below this fraction of
+  /// ... applied softly: a dip to r F_peak stops the search with weight 1 - smoothstep over
+  /// bl_peak_drop ± bl_peak_band (0 = the hard rule), so nu_t is continuous in the flow.
+  double bl_peak_band = 0.05;
 
   // k-omega SST (Menter 2003 form; docs/rans.md). Free stream on Inflow (and far-field inflow)
   // faces and as the initial field: k = 1.5 (Tu U0)^2, omega = k / (ratio nu).
