@@ -37,7 +37,7 @@ struct Options {
   std::string input, propeller, out, model = "baldwin-lomax", level = "medium";
   std::string propeller_model = "prescribed";
   std::optional<double> rn, form_factor;
-  double scale = 1.0, delta_cf = 0.0;
+  double scale = 1.0, delta_cf = 0.0, load_relaxation = 1.0;
   std::string delta_cf_text;
   int towed_iterations = 3000, iterations_per_update = 100, max_updates = 60, threads = 0;
   bool json = false;
@@ -63,6 +63,8 @@ void run(const Options& o) {
     throw UserError("selfprop: --rn (model Reynolds number U Lpp/nu) must be positive");
   if (!(o.scale >= 1.0))
     throw UserError("selfprop: --scale must be at least 1 (ship Lpp / model Lpp)");
+  if (!(o.load_relaxation > 0.0 && o.load_relaxation <= 1.0))
+    throw UserError("selfprop: --load-relaxation must be in (0, 1] (1: each new load in full)");
   const fs::path input(o.input);
   if (!fs::exists(input))
     throw UserError("selfprop: " + o.input + " does not exist (give a hull .igs or a grid .xyz)");
@@ -140,6 +142,7 @@ void run(const Options& o) {
   ss.towed_iterations = o.towed_iterations;
   ss.iterations_per_update = o.iterations_per_update;
   ss.max_updates = o.max_updates;
+  ss.load_relaxation = o.load_relaxation;
   ss.propeller_model = o.propeller_model == "interactive" ? sp::PropellerModel::Interactive
                                                           : sp::PropellerModel::Prescribed;
 
@@ -211,6 +214,8 @@ void add_selfprop_commands(CLI::App& app) {
   cmd->add_option("--iterations-per-update", o->iterations_per_update,
                   "RANS iterations between propeller updates");
   cmd->add_option("--max-updates", o->max_updates, "Most propeller updates");
+  cmd->add_option("--load-relaxation", o->load_relaxation,
+                  "Fraction of each new propeller load put in the flow (0 < w <= 1; 1: all)");
   cmd->add_option("--propeller-model", o->propeller_model,
                   "Body force: prescribed (Hough-Ordway from the open-water curves) or "
                   "interactive (blade elements in the local inflow)")

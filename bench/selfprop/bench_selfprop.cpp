@@ -34,6 +34,51 @@ using Clock = std::chrono::steady_clock;
 
 namespace {
 
+// The towed state in a file, so that the slow medium-grid diagnoses start from it (raw doubles
+// of this build; not a format for anything else).
+template <class T>
+void put(std::ofstream& o, const std::vector<T>& v) {
+  const std::size_t n = v.size();
+  o.write(reinterpret_cast<const char*>(&n), sizeof n);
+  o.write(reinterpret_cast<const char*>(v.data()), static_cast<std::streamsize>(n * sizeof(T)));
+}
+template <class T>
+void get(std::ifstream& i, std::vector<T>& v) {
+  std::size_t n = 0;
+  i.read(reinterpret_cast<char*>(&n), sizeof n);
+  v.resize(n);
+  i.read(reinterpret_cast<char*>(v.data()), static_cast<std::streamsize>(n * sizeof(T)));
+}
+void save_state(const std::string& path, const hullopt::rans::State& st) {
+  std::ofstream o(path, std::ios::binary);
+  put(o, st.velocity);
+  put(o, st.pressure);
+  put(o, st.eddy_viscosity);
+  put(o, st.turbulent_kinetic_energy);
+  put(o, st.specific_dissipation);
+  for (const auto& f : st.face_flux) put(o, f);
+  o.write(reinterpret_cast<const char*>(st.residual_scale.data()), sizeof st.residual_scale);
+  o.write(reinterpret_cast<const char*>(st.turbulence_scale.data()), sizeof st.turbulence_scale);
+  o.write(reinterpret_cast<const char*>(&st.iterations), sizeof st.iterations);
+  put(o, st.history);
+}
+hullopt::rans::State load_state(const std::string& path) {
+  std::ifstream i(path, std::ios::binary);
+  if (!i) throw std::runtime_error("cannot read " + path);
+  hullopt::rans::State st;
+  get(i, st.velocity);
+  get(i, st.pressure);
+  get(i, st.eddy_viscosity);
+  get(i, st.turbulent_kinetic_energy);
+  get(i, st.specific_dissipation);
+  for (auto& f : st.face_flux) get(i, f);
+  i.read(reinterpret_cast<char*>(st.residual_scale.data()), sizeof st.residual_scale);
+  i.read(reinterpret_cast<char*>(st.turbulence_scale.data()), sizeof st.turbulence_scale);
+  i.read(reinterpret_cast<char*>(&st.iterations), sizeof st.iterations);
+  get(i, st.history);
+  return st;
+}
+
 double seconds_since(Clock::time_point t0) {
   return std::chrono::duration<double>(Clock::now() - t0).count();
 }
@@ -64,6 +109,115 @@ void print_result(const char* label, const sp::SelfPropulsionResult& r, double w
       r.balance_error, r.rate_change, r.flow_change, r.flow_window_iterations);
 }
 
+// The flow adapter with every iteration's C_T kept (the loop itself sees only update ends).
+class RecordingFlow final : public sp::FlowModel {
+ public:
+  RecordingFlow(hullopt::rans::Solver& s, const grid::StructuredGrid& g) : inner_(s, g) {}
+  std::span<const Eigen::Vector3d> cell_centres() const override { return inner_.cell_centres(); }
+  std::span<const double> cell_volumes() const override { return inner_.cell_volumes(); }
+  std::span<const Eigen::Vector3d> cell_half_extents() const override {
+    return inner_.cell_half_extents();
+  }
+  std::span<const Eigen::Vector3d> cell_velocities() const override {
+    return inner_.cell_velocities();
+  }
+  void set_body_force(std::vector<Eigen::Vector3d> f) override {
+    inner_.set_body_force(std::move(f));
+  }
+  sp::FlowStep iterate(int n) override {
+    const auto r = inner_.solver().run(n);
+    for (const auto& h : r.history) ct.push_back(h.ct);
+    return {r.iterations, r.converged};
+  }
+  double resistance_coefficient() const override { return inner_.resistance_coefficient(); }
+  double wetted_surface() const override { return inner_.wetted_surface(); }
+  double reference_length() const override { return inner_.reference_length(); }
+  std::vector<double> ct;
+
+ private:
+  sp::RansFlow inner_;
+};
+
+// Where does an unsettled loop come from? From the converged towed state:
+//   A. the loop (given settings, solver stop test off, its stop test off) over `its` SP
+//      iterations: per update n, J, T, R_T(SP), K_T, K_Q and every iteration's C_T;
+//   B. the same flow with the loop's last load frozen (T, Q fixed, no updates) for `its`
+//      iterations: C_T and the disk-mean axial velocity per iteration. If B settles and A does
+//      not, the oscillation is the coupling of the load updates, not the flow.
+int run_diagnosis(hullopt::rans::Solver& solver, const hullopt::rans::RunReport& towed,
+                  const hullopt::rans::State& towed_state, const grid::StructuredGrid& g,
+                  const sp::Propeller& prop, const sp::Conditions& c, sp::Settings ss, int its,
+                  int freeze_after) {
+  const std::size_t nt = towed.history.size();
+  fmt::print(
+      "towed C_T, last 150 iterations: min {:.6g} max {:.6g}\n",
+      [&] {
+        double v = 1e300;
+        for (std::size_t i = nt > 150 ? nt - 150 : 0; i < nt; ++i)
+          v = std::min(v, towed.history[i].ct);
+        return v;
+      }(),
+      [&] {
+        double v = -1e300;
+        for (std::size_t i = nt > 150 ? nt - 150 : 0; i < nt; ++i)
+          v = std::max(v, towed.history[i].ct);
+        return v;
+      }());
+  hullopt::rans::Settings rl = solver.settings();
+  rl.residual_drop = 1e-300;
+  hullopt::rans::Solver sv(g, rl);
+  sv.set_state(towed_state);
+  RecordingFlow flow(sv, g);
+  sp::Settings sa = ss;
+  sa.force_tolerance = 1e-9;
+  sa.rate_tolerance = 1e-9;
+  sa.flow_tolerance = 1e-9;
+  sa.max_updates = (freeze_after > 0 ? freeze_after : its) / ss.iterations_per_update;
+  auto t0 = Clock::now();
+  const auto r = sp::run_self_propulsion(flow, prop, c, sa);
+  fmt::print("A. loop, {} SP iterations, {:.1f} s\n", r.sp_iterations, seconds_since(t0));
+  fmt::print("{:>6} {:>8} {:>7} {:>8} {:>8} {:>8} {:>8} {:>8} {:>9}\n", "SP its", "n", "J", "T",
+             "R_SP", "KT", "10KQ", "VA", "balance");
+  for (const auto& u : r.history)
+    fmt::print("{:6d} {:8.5f} {:7.5f} {:8.5f} {:8.5f} {:8.5f} {:8.5f} {:8.5f} {:+9.2e}\n",
+               u.flow_iterations, u.n, u.j, u.thrust, u.rt_sp, u.kt, 10 * u.kq, u.va,
+               u.residual / u.thrust);
+  const std::size_t skip = flow.ct.size() - static_cast<std::size_t>(r.sp_iterations);
+  fmt::print("A. C_T per iteration (every 5th):");
+  for (std::size_t i = skip; i < flow.ct.size(); i += 5)
+    fmt::print("{}{:.6g}", (i - skip) % 50 == 0 ? "\n" : " ", flow.ct[i]);
+  fmt::print("\n");
+
+  // B. the last load frozen (from the towed state, or with --freeze-after from the loop's end).
+  const auto& geo = prop.geometry;
+  if (freeze_after <= 0) sv.set_state(towed_state);
+  const sp::DiskCells disk = sp::find_disk_cells(
+      geo, ss.disk_thickness_ratio * geo.diameter,
+      sp::CellSet{flow.cell_centres(), flow.cell_volumes(), flow.cell_half_extents()},
+      ss.disk_samples);
+  const sp::BodyForce bf =
+      sp::hough_ordway_body_force(geo, disk, flow.cell_centres().size(), flow.cell_centres(),
+                                  flow.cell_volumes(), r.thrust, r.torque);
+  const double to_nd = r.lpp / (r.rho * r.speed * r.speed);
+  std::vector<Eigen::Vector3d> f(bf.density.size());
+  for (std::size_t i = 0; i < f.size(); ++i) f[i] = bf.density[i] * to_nd;
+  sv.set_body_force(std::move(f));
+  fmt::print(
+      "B. load frozen at T {:.5f} N, Q {:.5f} N m: C_T, disk-mean u_t per iteration "
+      "(every 5th)",
+      r.thrust, r.torque);
+  t0 = Clock::now();
+  const int frozen = freeze_after > 0 ? its - freeze_after : its;
+  for (int i = 0; i < frozen; ++i) {
+    const auto rr = sv.run(1);
+    if (i % 5 == 0)
+      fmt::print("{}{:.6g}/{:.5f}", i % 50 == 0 ? "\n" : " ", rr.history.back().ct,
+                 sp::disk_mean_axial_velocity(geo, disk, sv.cell_velocities()));
+  }
+  fmt::print("\nB. {:.1f} s\n", seconds_since(t0));
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -73,6 +227,11 @@ int main(int argc, char** argv) {
   int reference_iterations = 1000, towed_reference = 1000, threads = 2;
   bool only_full = false;  // --only-full 1: skip 1–3, only the towed continuation and 4
   bool cost_only = false;  // --cost-only 1: towed, then the study loop with each body force
+  int diagnose = 0;        // --diagnose N: the loop's histories over N SP iterations (below)
+  std::string model_name = "both";
+  std::string save_towed, load_towed;  // --save-towed / --load-towed FILE: the towed state
+  int freeze_after = 0;  // --freeze-after N (with --diagnose): load frozen after N SP iterations //
+                         // --propeller-model prescribed|interactive|both (cost-only)
   for (int a = 1; a + 1 < argc; a += 2) {
     const std::string k = argv[a], v = argv[a + 1];
     if (k == "--stern")
@@ -93,6 +252,18 @@ int main(int argc, char** argv) {
       only_full = v == "1";
     else if (k == "--cost-only")
       cost_only = v == "1";
+    else if (k == "--diagnose")
+      diagnose = std::atoi(v.c_str());
+    else if (k == "--propeller-model")
+      model_name = v;
+    else if (k == "--load-relaxation")
+      ss.load_relaxation = std::atof(v.c_str());
+    else if (k == "--save-towed")
+      save_towed = v;
+    else if (k == "--load-towed")
+      load_towed = v;
+    else if (k == "--freeze-after")
+      freeze_after = std::atoi(v.c_str());
     else if (k == "--towed-reference")
       towed_reference = std::atoi(v.c_str());
     else if (k == "--threads")
@@ -146,7 +317,16 @@ int main(int argc, char** argv) {
   rs.threads = threads;
   hullopt::rans::Solver solver(hg.grid, rs);
   t0 = Clock::now();
-  const auto towed = solver.run(800);
+  hullopt::rans::RunReport towed;
+  if (!load_towed.empty()) {
+    solver.set_state(load_state(load_towed));
+    towed.iterations = solver.state().iterations;
+    towed.history = solver.state().history;
+    towed.converged = true;
+  } else {
+    towed = solver.run(800);
+  }
+  if (!save_towed.empty()) save_state(save_towed, solver.state());
   const double t_towed = seconds_since(t0);
   fmt::print("towed: {} iterations (converged {}), {:.1f} s, C_T {:.6g}\n", towed.iterations,
              towed.converged, t_towed, solver.forces().ct);
@@ -169,10 +349,15 @@ int main(int argc, char** argv) {
 
   // 1. The study: the given settings from the study's towed state; 2. force balance only.
   ss.towed_iterations = 50;  // as the pipeline: the towed flow is converged already
+  if (diagnose > 0)
+    return run_diagnosis(solver, towed, towed_state, hg.grid, prop, c, ss, diagnose, freeze_after);
   if (cost_only) {
     // Cost of one self-propulsion evaluation against the towing one it starts from, with the
     // prescribed and the interactive body force (same towed state, same settings).
     for (const auto model : {sp::PropellerModel::Prescribed, sp::PropellerModel::Interactive}) {
+      if ((model_name == "prescribed" && model != sp::PropellerModel::Prescribed) ||
+          (model_name == "interactive" && model != sp::PropellerModel::Interactive))
+        continue;
       sp::Settings sm = ss;
       sm.propeller_model = model;
       double wall = 0.0;

@@ -137,11 +137,11 @@ double InteractiveDisk::mean_effective() const {
 }
 
 BodyForce InteractiveDisk::apply(const DiskSolution& sol, std::size_t cell_count,
-                                 std::span<const double> volumes, double speed) {
+                                 std::span<const double> volumes, double speed, double relaxation) {
   const std::size_t nd = disk_.cell.size();
   BodyForce out;
   out.density.assign(cell_count, Eigen::Vector3d::Zero());
-  std::vector<double> fa(nd), ft(nd);
+  std::vector<double> fa(nd), ft(nd), u_induced_new(nd), t_induced_new(nd);
   double t_sum = 0.0, q_sum = 0.0;
   const double delta = disk_.thickness;
   for (std::size_t m = 0; m < nd; ++m) {
@@ -160,13 +160,25 @@ BodyForce InteractiveDisk::apply(const DiskSolution& sol, std::size_t cell_count
     ft[m] = disk_.radius[m] > 0.0 ? pq / (disk_.radius[m] * delta) * frac : 0.0;
     t_sum += fa[m] * volumes[c];
     q_sum += ft[m] * lever_[m] * volumes[c];
-    u_induced_[m] = ua / speed;
-    t_induced_[m] = ut / speed;
+    u_induced_new[m] = ua / speed;
+    t_induced_new[m] = ut / speed;
   }
   const double ax = t_sum != 0.0 ? sol.thrust / t_sum : 1.0;
   const double at = q_sum != 0.0 ? sol.torque / q_sum : 1.0;
+  const double w = applied_.empty() ? 1.0 : relaxation;
+  applied_.resize(nd, Eigen::Vector3d::Zero());
   for (std::size_t m = 0; m < nd; ++m) {
-    out.density[disk_.cell[m]] = ax * fa[m] * axis_ + at * ft[m] * blade_dir_[m];
+    const Eigen::Vector3d f = ax * fa[m] * axis_ + at * ft[m] * blade_dir_[m];
+    if (w == 1.0) {  // exactly the new load
+      applied_[m] = f;
+      u_induced_[m] = u_induced_new[m];
+      t_induced_[m] = t_induced_new[m];
+    } else {
+      applied_[m] += w * (f - applied_[m]);
+      u_induced_[m] += w * (u_induced_new[m] - u_induced_[m]);
+      t_induced_[m] += w * (t_induced_new[m] - t_induced_[m]);
+    }
+    out.density[disk_.cell[m]] = applied_[m];
   }
   out.axial_scale = ax;
   out.tangential_scale = at;

@@ -87,6 +87,10 @@ SelfPropulsionResult run_self_propulsion(FlowModel& flow, const Propeller& prop,
     throw PropellerError(
         "self-propulsion: iterations per update, updates and the disk thickness must be positive");
   }
+  if (!(s.load_relaxation > 0.0 && s.load_relaxation <= 1.0)) {
+    throw PropellerError(fmt::format("self-propulsion: the load relaxation {} must be in (0, 1]",
+                                     s.load_relaxation));
+  }
   const PropellerGeometry& g = prop.geometry;
   validate(g);
   const OpenWaterModel& ow = *prop.open_water;
@@ -181,6 +185,7 @@ SelfPropulsionResult run_self_propulsion(FlowModel& flow, const Propeller& prop,
   }
 
   double thrust_on_disk = 0.0;  // the thrust of the body force now in the flow
+  double torque_on_disk = 0.0;
   BodyForce applied;
   EffectiveInflow inflow;
   // Effective inflow of the flow as it is now, less the induction of the load in it.
@@ -205,15 +210,20 @@ SelfPropulsionResult run_self_propulsion(FlowModel& flow, const Propeller& prop,
     // Propeller performance at the current effective inflow, then the body force.
     read_inflow();
     op = evaluate(n);
-    applied = panels
-                  ? panels->apply(panels->solve(n, rho), flow.cell_centres().size(),
-                                  flow.cell_volumes(), u0)
-                  : hough_ordway_body_force(g, disk, flow.cell_centres().size(),
-                                            flow.cell_centres(), flow.cell_volumes(), op[1], op[2]);
+    // Under-relaxed load (ω = load_relaxation after the first update): the flow lags the load,
+    // and a new load in full can overshoot the ship point from update to update.
+    const double w = update == 1 ? 1.0 : s.load_relaxation;
+    const double t_apply = w == 1.0 ? op[1] : thrust_on_disk + w * (op[1] - thrust_on_disk);
+    torque_on_disk = w == 1.0 ? op[2] : torque_on_disk + w * (op[2] - torque_on_disk);
+    applied =
+        panels ? panels->apply(panels->solve(n, rho), flow.cell_centres().size(),
+                               flow.cell_volumes(), u0, w)
+               : hough_ordway_body_force(g, disk, flow.cell_centres().size(), flow.cell_centres(),
+                                         flow.cell_volumes(), t_apply, torque_on_disk);
     std::vector<Eigen::Vector3d> f_nd(applied.density.size());
     for (std::size_t i = 0; i < f_nd.size(); ++i) f_nd[i] = applied.density[i] * to_nd;
     flow.set_body_force(std::move(f_nd));
-    thrust_on_disk = op[1];
+    thrust_on_disk = t_apply;
     n_run = n;
     // All of an update's iterations run: the solver's own stop test, met by the towed flow
     // already, would end each call after an iteration or two, before the new load has moved the

@@ -66,6 +66,9 @@ TEST(SelfpropCli, BadNumbersAreRejected) {
   r = run_cli((kDir / "grid.xyz").string() + " --rn 1e6 --scale 0.5 -o " + kDir.string());
   EXPECT_EQ(r.rc, 2) << r.out;
   EXPECT_NE(r.out.find("--scale"), std::string::npos) << r.out;
+  r = run_cli((kDir / "grid.xyz").string() + " --rn 1e6 --load-relaxation 0 -o " + kDir.string());
+  EXPECT_EQ(r.rc, 2) << r.out;
+  EXPECT_NE(r.out.find("--load-relaxation"), std::string::npos) << r.out;
   r = run_cli((kDir / "grid.xyz").string() + " --rn 1e6 -o " + kDir.string());
   EXPECT_EQ(r.rc, 2) << r.out;
   EXPECT_NE(r.out.find("Plot3D"), std::string::npos) << r.out;

@@ -94,7 +94,7 @@ class AnalyticFlow final : public FlowModel {
           const double tau = load.axial(radius_[c]) * 0.1 * g_.diameter / (rho_ * u0_ * u0_);
           up = 0.5 * (-ue + std::sqrt(ue * ue + 2.0 * tau));  // τ = 2 u_p (u_e + u_p)
         }
-        vel_[c].x() += relax_ * (ue + up - vel_[c].x());
+        vel_[c].x() += relax_ * (ue + response_ * up - vel_[c].x());
       }
       ct_ += relax_ * (ct_eq - ct_);
       ++count_;
@@ -106,6 +106,9 @@ class AnalyticFlow final : public FlowModel {
     return ct_ * (1.0 + noise_ * std::sin(0.7 * count_));
   }
   void set_noise(double relative) { noise_ = relative; }
+  // The disk accelerates by this many times the momentum-theory induction (1: exactly), as a
+  // RANS whose disk cells respond more strongly than the loop's subtracted induction assumes.
+  void set_response(double factor) { response_ = factor; }
   double wetted_surface() const override { return s0_; }
   double reference_length() const override { return lpp_; }
 
@@ -113,7 +116,7 @@ class AnalyticFlow final : public FlowModel {
 
  private:
   PropellerGeometry g_;
-  double ct0_, t_, rho_, u0_, lpp_, relax_, s0_ = 8.0, ct_, noise_ = 0.0;
+  double ct0_, t_, rho_, u0_, lpp_, relax_, s0_ = 8.0, ct_, noise_ = 0.0, response_ = 1.0;
   int count_ = 0;
   std::vector<Eigen::Vector3d> centres_, half_, vel_, force_;
   std::vector<double> volumes_, radius_;
@@ -247,6 +250,47 @@ TEST(SelfPropulsionLoop, NoisyResistanceStillConverges) {
   EXPECT_NEAR(r.thrust / thrust, 1.0, 3e-3);
 }
 
+TEST(SelfPropulsionLoop, UnderRelaxedLoadSettlesAnOverRespondingFlow) {
+  // The disk accelerates 4× what the subtracted momentum induction says: more thrust reads as
+  // a faster effective inflow, a higher J and less thrust at the next update (a negative loop
+  // gain, beyond −1 here: the unrelaxed loop keeps overshooting and does not settle in 60
+  // updates). Half of each new load settles, at the same closed-form T (the fixed point does
+  // not depend on ω).
+  const Propeller p = tanker_screw();
+  const auto [c, lpp, u0] = kvlcc2_model();
+  const double thrust = closed_form_thrust(c, u0, 4.2e-3, 0.2);
+  Settings s;
+  s.towed_iterations = 10;
+  s.iterations_per_update = 40;
+  s.max_updates = 60;
+  AnalyticFlow full(p.geometry, 4.2e-3, 0.2, c.rho, u0, lpp, 0.05);
+  full.set_response(4.0);
+  const SelfPropulsionResult rf = run_self_propulsion(full, p, c, s);
+  EXPECT_FALSE(rf.converged) << rf.updates << " updates, balance " << rf.balance_error;
+  EXPECT_GT(rf.flow_change, s.flow_tolerance);
+  // A period-2 cycle of the load (measured: T alternating between 0 and 6.33 N, n fixed).
+  const auto& hf = rf.history;
+  const std::size_t last = hf.size() - 1;
+  EXPECT_GT(std::abs(hf[last].thrust - hf[last - 1].thrust), 0.1 * thrust);
+  EXPECT_NEAR(hf[last].thrust, hf[last - 2].thrust, 1e-3 * thrust);
+
+  Settings h = s;
+  h.load_relaxation = 0.5;
+  AnalyticFlow half(p.geometry, 4.2e-3, 0.2, c.rho, u0, lpp, 0.05);
+  half.set_response(4.0);
+  const SelfPropulsionResult rh = run_self_propulsion(half, p, c, h);
+  ASSERT_TRUE(rh.converged) << rh.updates << " updates, balance " << rh.balance_error << ", flow "
+                            << rh.flow_change;
+  EXPECT_NEAR(rh.thrust / thrust, 1.0, 2e-3);
+  // The applied load is the one found: the flow's force and the reported thrust agree.
+  EXPECT_LE(std::abs(rh.balance_error), h.force_tolerance);
+
+  Settings bad = s;
+  bad.load_relaxation = 0.0;
+  AnalyticFlow f3(p.geometry, 4.2e-3, 0.2, c.rho, u0, lpp, 0.05);
+  EXPECT_THROW((void)run_self_propulsion(f3, p, c, bad), PropellerError);
+}
+
 TEST(SelfPropulsionLoop, BudgetExhaustedSaysHowFarFromTheShipPoint) {
   const Propeller p = tanker_screw();
   Conditions c;
@@ -378,4 +422,14 @@ TEST(SelfPropulsionLoop, InteractiveModelFindsTheClosedFormShipPoint) {
   // Thrust identity: K_T,ow(J_T) = K_T and DHP = 2π n Q.
   EXPECT_NEAR(p.open_water->kt(r.factors.j_t), r.kt, 1e-9);
   EXPECT_NEAR(r.factors.dhp_w, 2 * std::numbers::pi * r.n * r.torque, 1e-9);
+
+  // Under-relaxed panel loads (and with them the subtracted induction): the same fixed point.
+  Settings h = s;
+  h.load_relaxation = 0.5;
+  AnalyticFlow flow_h(p.geometry, 4.2e-3, t_ded, m.c.rho, m.u0, m.lpp, 0.05);
+  const SelfPropulsionResult rh = run_self_propulsion(flow_h, p, m.c, h);
+  ASSERT_TRUE(rh.converged) << rh.updates;
+  EXPECT_NEAR(rh.thrust / thrust, 1.0, 5e-4);
+  EXPECT_NEAR(rh.n / r.n, 1.0, 1e-3);
+  EXPECT_NEAR(rh.factors.eta_r / r.factors.eta_r, 1.0, 1e-3);
 }

@@ -32,8 +32,12 @@ class InteractiveDisk {
   /// (bilinear in r, θ between panel centres) to each disk cell, f_axial = p_T/Δ, f_θ = p_Q/(rΔ)
   /// times the cell's overlap fraction, then scaled so that Σ f·e V = T and the moment = Q of the
   /// panels exactly. Remembers the solution's induced velocities for the next read_inflow().
+  /// relaxation ω < 1 (after a first apply): the force and the induced velocities remembered
+  /// are the previous ones + ω (new − previous), so the subtracted induction is always that of
+  /// the load actually in the flow.
   [[nodiscard]] BodyForce apply(const DiskSolution& solution, std::size_t cell_count,
-                                std::span<const double> volumes, double speed);
+                                std::span<const double> volumes, double speed,
+                                double relaxation = 1.0);
 
   [[nodiscard]] const PanelDisk& panels() const { return panels_; }
   [[nodiscard]] const BladeElementModel& model() const { return model_; }
@@ -55,6 +59,7 @@ class InteractiveDisk {
   std::vector<std::size_t> fallback_;                ///< per panel: disk-cell index, or npos
   std::vector<double> u_total_, u_induced_, u_effective_, v_effective_, t_induced_;
   std::vector<SectionInflow> panel_inflow_;
+  std::vector<Eigen::Vector3d> applied_;  ///< per disk cell: the force last applied [N/m³]
   Eigen::Vector3d axis_;
 
   /// Bilinear weights of the four panel centres around (r, θ) of disk cell m.

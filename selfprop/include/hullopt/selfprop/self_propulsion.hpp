@@ -59,6 +59,9 @@ struct Settings {
   double flow_tolerance = 1e-3;
   int flow_window = 150;       ///< flow iterations the settling band spans
   double max_rate_step = 0.3;  ///< relative limit of one root-finder step on n
+  /// Under-relaxation of the load put in the flow at each update: applied = previous +
+  /// ω (new − previous) (1: the new load as it is). The ship point is the same fixed point.
+  double load_relaxation = 1.0;
 };
 
 /// One propeller update: what the loop saw after the flow iterations at rate n.
