@@ -17,6 +17,7 @@
 #include <fmt/format.h>
 
 #include <chrono>
+#include <cstdio>
 #include <cstdlib>
 #include <fstream>
 #include <iostream>
@@ -230,6 +231,7 @@ int main(int argc, char** argv) {
   int diagnose = 0;        // --diagnose N: the loop's histories over N SP iterations (below)
   std::string model_name = "both";
   std::string save_towed, load_towed;  // --save-towed / --load-towed FILE: the towed state
+  bool verbose = false;                // --verbose 1: the loop's progress line per update
   int freeze_after = 0;  // --freeze-after N (with --diagnose): load frozen after N SP iterations //
                          // --propeller-model prescribed|interactive|both (cost-only)
   for (int a = 1; a + 1 < argc; a += 2) {
@@ -262,6 +264,8 @@ int main(int argc, char** argv) {
       save_towed = v;
     else if (k == "--load-towed")
       load_towed = v;
+    else if (k == "--verbose")
+      verbose = v == "1";
     else if (k == "--freeze-after")
       freeze_after = std::atoi(v.c_str());
     else if (k == "--towed-reference")
@@ -342,7 +346,11 @@ int main(int argc, char** argv) {
     sv.set_state(from);
     sp::RansFlow flow(sv, hg.grid);
     const auto start = Clock::now();
-    auto r = sp::run_self_propulsion(flow, prop, c, s);
+    auto r = sp::run_self_propulsion(flow, prop, c, s, [&](const std::string& m) {
+      if (!verbose) return;
+      fmt::print("  {}\n", m);
+      std::fflush(stdout);
+    });
     wall = seconds_since(start);
     return r;
   };
