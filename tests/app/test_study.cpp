@@ -127,6 +127,10 @@ TEST(StudyConfig, ImpossibleValuesAreErrors) {
                   "'rans.pressure_relaxation'"));
   EXPECT_TRUE(has(error_of(two_parents() + "[rans]\nfreeze_eddy_viscosity = -1\n"),
                   "'rans.freeze_eddy_viscosity'"));
+  EXPECT_TRUE(has(error_of(two_parents() + "[selfprop]\nload_relaxation = 0.0\n"),
+                  "'selfprop.load_relaxation'"));
+  EXPECT_TRUE(has(error_of(two_parents() + "[selfprop]\nload_relaxation = 1.5\n"),
+                  "'selfprop.load_relaxation'"));
   EXPECT_TRUE(has(error_of("[design]\nT = [0, 1]\n"), "[[parents]]"));
   EXPECT_TRUE(has(error_of("[[parents]]\nfile = \"a.igs\"\n[design]\nT = [0, 1]\n"),
                   "blending needs two parents"));
@@ -139,6 +143,13 @@ TEST(StudyConfig, ResultDefiningJsonIgnoresWorkers) {
   const auto c = st::parse_study(two_parents() + "[optimizer]\nseed = 2\n", kFile);
   EXPECT_EQ(st::result_defining_json(a), st::result_defining_json(b));
   EXPECT_NE(st::result_defining_json(a), st::result_defining_json(c));
+  // The load relaxation enters the identity only when not the default, so studies started before
+  // the key existed keep theirs and resume.
+  const auto d = st::parse_study(two_parents() + "[selfprop]\nload_relaxation = 1.0\n", kFile);
+  const auto e = st::parse_study(two_parents() + "[selfprop]\nload_relaxation = 0.5\n", kFile);
+  EXPECT_EQ(e.selfprop.load_relaxation, 0.5);
+  EXPECT_EQ(st::result_defining_json(a), st::result_defining_json(d));
+  EXPECT_NE(st::result_defining_json(a), st::result_defining_json(e));
 }
 
 // Least squares worked by hand: points (0, 0), (1, 1), (2, 1): c̄ = 1, m̄ = 2/3, Σ(c − c̄)² = 2,

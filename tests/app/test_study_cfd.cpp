@@ -7,6 +7,7 @@
 
 #include <Eigen/Geometry>
 
+#include <unistd.h>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -47,12 +48,28 @@ TEST(StudyCfd, ParentHullReachesItsSelfPropulsionPointOnTheCoarseGrid) {
                           "[objectives]\nminimize = [\"DHP\", \"OSA\"]\n",
                       "/studies/cfd.toml");
   const st::Parents p = st::load_parents(c);
-  const fs::path dir = fs::temp_directory_path() / "hullopt_test_study_cfd_dhp";
+  // One folder per process: two runs of this test at once must not remove each other's files.
+  const fs::path dir =
+      fs::temp_directory_path() / ("hullopt_test_study_cfd_dhp_" + std::to_string(::getpid()));
   fs::remove_all(dir);
   const st::Pipeline pipe(c, p);
   const auto r = pipe.evaluate({0.0, 0.0, 0.0}, dir);
   ASSERT_EQ(r.status, "ok") << r.failed_stage << ": " << r.reason;
 
+  // The limiting streamlines of the report: from x/Lpp 0.6 aft along the hull (the near-wall
+  // flow runs downstream on a towed double body), every point on the starboard wall.
+  const json surface = read_json(dir / "surface.json");
+  ASSERT_TRUE(surface.contains("streamlines"));
+  const double lpp = surface.at("lpp").get<double>();
+  EXPECT_GE(surface.at("streamlines").size(), 10u);
+  for (const auto& line : surface.at("streamlines")) {
+    const auto x = line.at("x").get<std::vector<double>>();
+    const auto y = line.at("y").get<std::vector<double>>();
+    ASSERT_GE(x.size(), 2u);
+    EXPECT_NEAR(x.front() / lpp, 0.6, 0.05);
+    EXPECT_GT(x.back() / lpp, x.front() / lpp + 0.2);
+    for (double v : y) EXPECT_GT(v, -1e-3 * lpp);
+  }
   const json grid = read_json(dir / "grid.json");
   EXPECT_TRUE(grid.at("passed").get<bool>());
   EXPECT_GT(grid.at("propeller_disk_cells").get<int>(), 0);
