@@ -258,16 +258,18 @@ json history_json(const std::vector<rans::IterationRecord>& h) {
 // nearest x/Lpp 0.6 on every girth face, so they show the after body's flow from the parallel
 // body on; each line as single-precision x, y, z arrays.
 json limiting_streamlines_json(const grid::StructuredGrid& g, const rans::Solver& s) {
-  const auto velocity = s.cell_velocities();
   const int nfi = g.ni - 1, nfj = g.nj - 1;
-  std::vector<Eigen::Vector3d> wall(velocity.begin(),
-                                    velocity.begin() + static_cast<std::ptrdiff_t>(nfi) * nfj);
-  int seed_i = -1;
-  double nearest = 1e300;
+  // The k = 0 cells come first (i fastest, then j), one per wall face.
+  const auto wall = s.cell_velocities().first(static_cast<std::size_t>(nfi) * nfj);
+  int seed_i = 0;
+  double nearest = HUGE_VAL;
   const int mid_j = nfj / 2;
   for (int i = 0; i < nfi; ++i) {
     const double x = 0.5 * (g.point(i, mid_j, 0).x() + g.point(i + 1, mid_j, 0).x()) / g.lpp;
-    if (std::abs(x - 0.6) < nearest) nearest = std::abs(x - 0.6), seed_i = i;
+    if (std::abs(x - 0.6) < nearest) {
+      nearest = std::abs(x - 0.6);
+      seed_i = i;
+    }
   }
   std::vector<std::array<double, 2>> seeds;
   for (int j = 0; j < nfj; ++j) {
