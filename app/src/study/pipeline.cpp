@@ -313,10 +313,13 @@ json surface_json(const grid::StructuredGrid& g, const rans::Solver& s) {
           2.0 * p[static_cast<std::size_t>(i) +
                   static_cast<std::size_t>(dims[0]) * static_cast<std::size_t>(j)]));
     }
-  return {
-      {"lpp", g.lpp}, {"note", "starboard wall faces: 4 corners each in x, y, z [m]; cp per face"},
-      {"x", x},       {"y", y},
-      {"z", z},       {"cp", cp}, {"streamlines", limiting_streamlines_json(g, s)}};
+  return {{"lpp", g.lpp},
+          {"note", "starboard wall faces: 4 corners each in x, y, z [m]; cp per face"},
+          {"x", x},
+          {"y", y},
+          {"z", z},
+          {"cp", cp},
+          {"streamlines", limiting_streamlines_json(g, s)}};
 }
 
 // Nominal wake over the propeller disk for the report: polar samples of u/U0, v/U0, w/U0.
