@@ -52,6 +52,73 @@ void solve_line(const Stencil& A, int dir, std::span<const double> b, std::span<
   }
 }
 
+// The same Thomas algorithm on all lines of one colour in one plane o = const of the direction
+// `od` (neither dir nor 0): the lines run along dir (> 0), side by side in i, so the inner loop
+// over i walks memory contiguously instead of striding along each line in turn. Lines of one
+// colour do not couple, so the arithmetic of each line, and the result, are those of solve_line.
+// scratch holds 2 m (n0 / 2 + 1) doubles.
+void solve_plane(const Stencil& A, int dir, int od, int o, int colour, std::span<const double> b,
+                 std::span<double> x, std::vector<double>& scratch) {
+  const Dims& d = A.dims;
+  const auto udir = static_cast<std::size_t>(dir), uod = static_cast<std::size_t>(od);
+  const int m = d.n[udir];
+  const int n0 = d.n[0];
+  const std::size_t s = d.stride(dir), so = d.stride(od);
+  const int i0 = (colour ^ o) & 1;  // chessboard colour of line (i, o): (i + o) & 1
+  if (i0 >= n0) return;
+  const auto nl = static_cast<std::size_t>((n0 - i0 + 1) / 2);
+  scratch.resize(2 * static_cast<std::size_t>(m) * nl);
+  double* cp = scratch.data();
+  double* dp = scratch.data() + static_cast<std::size_t>(m) * nl;
+  const bool olo = o > 0, ohi = o < d.n[uod] - 1;
+  const std::size_t plane = static_cast<std::size_t>(o) * so;
+  const double* ap = A.ap.data();
+  const double* lo0 = A.lo[0].data();
+  const double* hi0 = A.hi[0].data();
+  const double* loo = A.lo[uod].data();
+  const double* hio = A.hi[uod].data();
+  const double* lod = A.lo[udir].data();
+  const double* hid = A.hi[udir].data();
+  const double* bb = b.data();
+  double* xx = x.data();
+  for (int t = 0; t < m; ++t) {
+    const std::size_t row = plane + static_cast<std::size_t>(t) * s;
+    double* cpt = cp + static_cast<std::size_t>(t) * nl;
+    double* dpt = dp + static_cast<std::size_t>(t) * nl;
+    const double* cpp = t > 0 ? cpt - nl : nullptr;
+    const double* dpp = t > 0 ? dpt - nl : nullptr;
+    for (std::size_t l = 0; l < nl; ++l) {
+      const int i = i0 + 2 * static_cast<int>(l);
+      const std::size_t c = row + static_cast<std::size_t>(i);
+      // Same order of additions as solve_line: direction 0 first, then od.
+      double rhs = bb[c];
+      if (i > 0) rhs += lo0[c] * xx[c - 1];
+      if (i < n0 - 1) rhs += hi0[c] * xx[c + 1];
+      if (olo) rhs += loo[c] * xx[c - so];
+      if (ohi) rhs += hio[c] * xx[c + so];
+      const double sub = t > 0 ? -lod[c] : 0.0;
+      const double sup = t < m - 1 ? -hid[c] : 0.0;
+      const double denom = ap[c] - (t > 0 ? sub * cpp[l] : 0.0);
+      if (!(std::abs(denom) > 1e-300)) {
+        cpt[l] = 0.0;
+        dpt[l] = 0.0;
+        continue;
+      }
+      cpt[l] = sup / denom;
+      dpt[l] = (rhs - (t > 0 ? sub * dpp[l] : 0.0)) / denom;
+    }
+  }
+  for (int t = m - 1; t >= 0; --t) {
+    const std::size_t row = plane + static_cast<std::size_t>(t) * s;
+    const double* cpt = cp + static_cast<std::size_t>(t) * nl;
+    const double* dpt = dp + static_cast<std::size_t>(t) * nl;
+    for (std::size_t l = 0; l < nl; ++l) {
+      const std::size_t c = row + static_cast<std::size_t>(i0) + 2 * l;
+      xx[c] = dpt[l] - (t < m - 1 ? cpt[l] * xx[c + s] : 0.0);
+    }
+  }
+}
+
 }  // namespace
 
 void Stencil::resize(const Dims& d) {
@@ -96,18 +163,29 @@ double sum(std::span<const double> a, int threads) {
 
 void residual(const Stencil& A, std::span<const double> x, std::span<const double> b,
               std::span<double> r, int threads) {
+  // Loops over k, j, i instead of decoding each cell's coordinates; the sum per cell is taken in
+  // the same order (centre, then lo/hi of directions 0, 1, 2).
   const Dims& d = A.dims;
   const std::size_t n = d.size();
-  const std::array<std::size_t, 3> st{d.stride(0), d.stride(1), d.stride(2)};
+  const std::size_t s1 = d.stride(1), s2 = d.stride(2);
+  const int n0 = d.n[0], n1 = d.n[1], n2 = d.n[2];
+  const long planes = static_cast<long>(n1) * n2;
 #pragma omp parallel for num_threads(threads_for(n, threads)) schedule(static)
-  for (std::size_t c = 0; c < n; ++c) {
-    const auto ijk = coords(d, c);
-    double v = b[c] - A.ap[c] * x[c];
-    for (std::size_t e = 0; e < 3; ++e) {
-      if (ijk[e] > 0) v += A.lo[e][c] * x[c - st[e]];
-      if (ijk[e] < d.n[e] - 1) v += A.hi[e][c] * x[c + st[e]];
+  for (long jk = 0; jk < planes; ++jk) {
+    const int j = static_cast<int>(jk % n1), k = static_cast<int>(jk / n1);
+    const std::size_t row = static_cast<std::size_t>(jk) * static_cast<std::size_t>(n0);
+    const bool jlo = j > 0, jhi = j<n1 - 1, klo = k> 0, khi = k < n2 - 1;
+    for (int i = 0; i < n0; ++i) {
+      const std::size_t c = row + static_cast<std::size_t>(i);
+      double v = b[c] - A.ap[c] * x[c];
+      if (i > 0) v += A.lo[0][c] * x[c - 1];
+      if (i < n0 - 1) v += A.hi[0][c] * x[c + 1];
+      if (jlo) v += A.lo[1][c] * x[c - s1];
+      if (jhi) v += A.hi[1][c] * x[c + s1];
+      if (klo) v += A.lo[2][c] * x[c - s2];
+      if (khi) v += A.hi[2][c] * x[c + s2];
+      r[c] = v;
     }
-    r[c] = v;
   }
 }
 
@@ -119,6 +197,18 @@ void line_sweep(const Stencil& A, int dir, std::span<const double> b, std::span<
   const long lines = static_cast<long>(n1) * n2;
   for (int pass = 0; pass < 2; ++pass) {
     const int colour = reverse ? 1 - pass : pass;
+    if (dir != 0) {
+      // Lines across the contiguous direction: a plane of them at a time (see solve_plane).
+      const int od = dir == 1 ? 2 : 1;
+      const int no = d.n[static_cast<std::size_t>(od)];
+#pragma omp parallel num_threads(threads_for(d.size(), threads))
+      {
+        std::vector<double> scratch;
+#pragma omp for schedule(static)
+        for (int o = 0; o < no; ++o) solve_plane(A, dir, od, o, colour, b, x, scratch);
+      }
+      continue;
+    }
 #pragma omp parallel num_threads(threads_for(d.size(), threads))
     {
       std::vector<double> scratch;

@@ -65,7 +65,12 @@ struct Solver::Impl {
   std::vector<double> D;   // V / a_P for the pressure correction
   std::vector<double> mu;  // 1/Rn + nu_t
   std::vector<Vec3> body;
-  std::array<std::vector<Vec3>, 3> inflow_u;  // per face (only boundary faces used)
+  // Per-iteration scratch, kept between iterations (no reallocation).
+  std::array<std::vector<double>, 3> mom_rhs, mom_res;
+  std::vector<double> sweep_x, pc_work, mres_work, prhs_work, absm_work;
+  std::array<std::vector<double>, 3> face_diff;  // interior faces: mu_f |S|^2 / (S·d)
+  std::array<std::vector<Vec3>, 3> face_src;     // interior faces: explicit terms, lower cell
+  std::array<std::vector<Vec3>, 3> inflow_u;     // per face (only boundary faces used)
   detail::Stencil A, Pc;
   detail::Multigrid mg;
   int line_dir = 2;
@@ -144,49 +149,87 @@ struct Solver::Impl {
     }
   }
 
-  // Assemble the momentum equations into A and rhs; returns nothing, fills D too.
+  // Calls fn(d, f, L, U) for every interior face f of direction d, L and U = L + stride(d) the
+  // cells below and above it (parallel over faces).
+  template <class Fn>
+  void for_interior_faces(Fn&& fn) const {
+    for (std::size_t d = 0; d < 3; ++d) {
+      const FaceSet& F = m.faces[d];
+      const std::size_t nf = F.dims.size();
+      const std::size_t st = m.cells.stride(static_cast<int>(d));
+      const auto n0 = static_cast<std::size_t>(F.dims.n[0]);
+      const auto n1 = static_cast<std::size_t>(F.dims.n[1]);
+#pragma omp parallel for num_threads(ntc) schedule(static)
+      for (std::size_t f = 0; f < nf; ++f) {
+        if (F.kind[f] != FaceKind::Interior) continue;
+        std::array<std::size_t, 3> a{f % n0, (f / n0) % n1, f / (n0 * n1)};
+        a[d] -= 1;
+        const std::size_t L = a[0] + static_cast<std::size_t>(m.cells.n[0]) *
+                                         (a[1] + static_cast<std::size_t>(m.cells.n[1]) * a[2]);
+        fn(d, f, L, L + st);
+      }
+    }
+  }
+
+  // The interior faces' momentum terms, once per face (the cell loop of assemble_momentum adds
+  // them to both cells): the diffusion coefficient and, seen from the lower cell, the explicit
+  // non-orthogonal diffusion and the deferred convection correction (the upper cell gets minus).
+  void momentum_face_terms() {
+    for (std::size_t d = 0; d < 3; ++d) {
+      face_diff[d].resize(m.faces[d].dims.size());
+      face_src[d].resize(m.faces[d].dims.size());
+    }
+    for_interior_faces([&](std::size_t d, std::size_t f, std::size_t L, std::size_t Uc) {
+      const FaceSet& F = m.faces[d];
+      const double w = F.fx[f];
+      const double muf = w * mu[L] + (1.0 - w) * mu[Uc];
+      face_diff[d][f] = muf * F.gcoef[f];
+      const double Fo = flux[d][f];
+      const Vec3 T = F.S[f] - (m.xc[Uc] - m.xc[L]) * F.gcoef[f];
+      const Mat3 gf = w * gradU[L] + (1.0 - w) * gradU[Uc];
+      Vec3 b = muf * (gf * T);
+      // Deferred correction: bounded linear-upwind face value minus the upwind value.
+      const std::size_t up = Fo >= 0.0 ? L : Uc, dn = Fo >= 0.0 ? Uc : L;
+      const Vec3 ho = U[up] + gradU[up] * (F.xf[f] - m.xc[up]);
+      Vec3 corr = ho - U[up];
+      if (s.bounded_convection)
+        for (int q = 0; q < 3; ++q) {
+          const double lo = std::min(U[up][q], U[dn][q]), hiv = std::max(U[up][q], U[dn][q]);
+          corr[q] = std::clamp(ho[q], lo, hiv) - U[up][q];
+        }
+      b -= Fo * s.convection_blend * corr;
+      face_src[d][f] = b;
+    });
+  }
+
+  // Assemble the momentum equations into A and rhs; fills D and the residual |b - A u| too.
   void assemble_momentum(std::array<std::vector<double>, 3>& rhs) {
     const double alpha = s.velocity_relaxation;
     const double nu = 1.0 / s.reynolds;
+    momentum_face_terms();
 #pragma omp parallel for num_threads(ntc) schedule(static)
     for (std::size_t c = 0; c < nc; ++c) {
       const auto ijk = m.ijk(c);
       double ap = 0.0, anb_sum = 0.0, net_out = 0.0;
       Vec3 b = Vec3::Zero();
-      faces_of(c, ijk, [&](std::size_t d, int hi, std::size_t f, std::size_t nb, double sign) {
+      faces_of(c, ijk, [&](std::size_t d, int hi, std::size_t f, std::size_t, double sign) {
         const FaceSet& F = m.faces[d];
         const FaceKind kind = F.kind[f];
         double& coef = hi == 1 ? A.hi[d][c] : A.lo[d][c];
         coef = 0.0;
         if (kind == FaceKind::Degenerate) return;
-        const Vec3 So = sign * F.S[f];
         const double Fo = sign * flux[d][f];
         net_out += Fo;
         if (kind == FaceKind::Interior) {
-          const double w = hi == 1 ? F.fx[f] : 1.0 - F.fx[f];
-          const double muf = w * mu[c] + (1.0 - w) * mu[nb];
-          const double Dd = muf * F.gcoef[f];
+          const double Dd = face_diff[d][f];
           const double a = Dd + std::max(-Fo, 0.0);
           coef = a;
           anb_sum += a;
           ap += Dd + std::max(Fo, 0.0);
-          // Non-orthogonal part of the diffusion, explicit.
-          const Vec3 dvec = m.xc[nb] - m.xc[c];
-          const Vec3 T = So - dvec * F.gcoef[f];
-          const Mat3 gf = w * gradU[c] + (1.0 - w) * gradU[nb];
-          b += muf * (gf * T);
-          // Deferred correction: bounded linear-upwind face value minus the upwind value.
-          const std::size_t up = Fo >= 0.0 ? c : nb, dn = Fo >= 0.0 ? nb : c;
-          const Vec3 ho = U[up] + gradU[up] * (F.xf[f] - m.xc[up]);
-          Vec3 corr = ho - U[up];
-          if (s.bounded_convection)
-            for (int q = 0; q < 3; ++q) {
-              const double lo = std::min(U[up][q], U[dn][q]), hiv = std::max(U[up][q], U[dn][q]);
-              corr[q] = std::clamp(ho[q], lo, hiv) - U[up][q];
-            }
-          b -= Fo * s.convection_blend * corr;
+          b += sign * face_src[d][f];
           return;
         }
+        const Vec3 So = sign * F.S[f];
         const double Db = F.gcoef[f];
         switch (kind) {
           case FaceKind::Wall:
@@ -229,6 +272,18 @@ struct Solver::Impl {
       b += (apr - ap) * U[c];
       A.ap[c] = apr;
       for (int q = 0; q < 3; ++q) rhs[static_cast<std::size_t>(q)][c] = b[q];
+      // |b - A u| of the current velocity for the residual history, here while the row is in
+      // cache instead of a separate pass (the same sum, in the same order, as detail::residual).
+      for (std::size_t q = 0; q < 3; ++q) {
+        const auto iq = static_cast<Eigen::Index>(q);
+        double v = b[iq] - apr * U[c][iq];
+        for (std::size_t e = 0; e < 3; ++e) {
+          const std::size_t st = m.cells.stride(static_cast<int>(e));
+          if (ijk[e] > 0) v += A.lo[e][c] * U[c - st][iq];
+          if (ijk[e] < m.cells.n[e] - 1) v += A.hi[e][c] * U[c + st][iq];
+        }
+        mom_res[q][c] = std::abs(v);
+      }
       // SIMPLEC: V / (a_P - sum a_nb), bounded below by (1/alpha - 1) a_P where a cell's net inflow
       // (a transient mass imbalance) would make the difference tiny or negative.
       D[c] = m.vol[c] / (s.coupling == Coupling::Simplec ? std::max(apr - anb_sum, apr - ap) : apr);
@@ -315,7 +370,10 @@ struct Solver::Impl {
   }
 
   double pressure_correction(std::vector<double>& pc, int& pit) {
-    std::vector<double> mres(nc), rhs(nc);
+    std::vector<double>& mres = mres_work;
+    std::vector<double>& rhs = prhs_work;
+    mres.resize(nc);
+    rhs.resize(nc);
     imbalance(mres);
 #pragma omp parallel for num_threads(ntc) schedule(static)
     for (std::size_t c = 0; c < nc; ++c) {
@@ -337,7 +395,8 @@ struct Solver::Impl {
       Pc.ap[c] = ap;
       rhs[c] = -mres[c];
     }
-    std::vector<double> absm(nc);
+    std::vector<double>& absm = absm_work;
+    absm.resize(nc);
     for (std::size_t c = 0; c < nc; ++c) absm[c] = std::abs(mres[c]);
     const double mass = detail::sum(absm, nt);
     mg.build(Pc, line_dir, nt);
@@ -506,16 +565,18 @@ struct Solver::Impl {
 #pragma omp parallel for num_threads(ntc) schedule(static)
     for (std::size_t c = 0; c < nc; ++c) mu[c] = nu + nut[c];
 
-    std::array<std::vector<double>, 3> rhs;
-    for (auto& r : rhs) r.assign(nc, 0.0);
+    std::array<std::vector<double>, 3>& rhs = mom_rhs;
+    for (std::size_t q = 0; q < 3; ++q) {
+      rhs[q].resize(nc);
+      mom_res[q].resize(nc);
+    }
     assemble_momentum(rhs);
     std::array<double, 3> mom{};
-    std::vector<double> x(nc), r(nc);
+    std::vector<double>& x = sweep_x;
+    x.resize(nc);
     for (std::size_t q = 0; q < 3; ++q) {
       for (std::size_t c = 0; c < nc; ++c) x[c] = U[c][static_cast<Eigen::Index>(q)];
-      detail::residual(A, x, rhs[q], r, nt);
-      for (auto& v : r) v = std::abs(v);
-      mom[q] = detail::sum(r, nt);
+      mom[q] = detail::sum(mom_res[q], nt);
       for (int sw = 0; sw < s.momentum_sweeps; ++sw) {
         detail::line_sweep(A, line_dir, rhs[q], x, false, nt);
         detail::line_sweep(A, line_dir, rhs[q], x, true, nt);
@@ -523,7 +584,8 @@ struct Solver::Impl {
       for (std::size_t c = 0; c < nc; ++c) U[c][static_cast<Eigen::Index>(q)] = x[c];
     }
     face_fluxes();
-    std::vector<double> pc(nc, 0.0);
+    std::vector<double>& pc = pc_work;
+    pc.assign(nc, 0.0);
     int pit = 0;
     const double mass = pressure_correction(pc, pit);
 

@@ -200,7 +200,8 @@ void baldwin_lomax(const Mesh& m, const WallLines& lines, const std::vector<Eige
           double outv = 0.0;
           for (const Candidate& cd : cand) {
             const double r = cd.ymax > 0.0 ? kCkleb * yy / cd.ymax : 0.0;
-            outv += cd.weight * kK * kCcp * cd.fwake / (1.0 + 5.5 * std::pow(r, 6));
+            const double r2 = r * r;  // Klebanoff's r^6 without pow()
+            outv += cd.weight * kK * kCcp * cd.fwake / (1.0 + 5.5 * (r2 * r2 * r2));
           }
           if (!outer && (L.wake || (inner >= outv && t > 0))) outer = true;
           const double v = outer ? outv : inner;
