@@ -1,5 +1,5 @@
 // Self-propulsion of a generated tanker parent at the study's settings (examples/tanker-stern:
-// coarse O-O grid, Baldwin-Lomax, SIMPLEC α_p 0.5, ν_t frozen at 400, Rn 3.11e6, λ 80), and the
+// coarse O-O grid, Baldwin-Lomax at the solver's defaults, Rn 3.11e6, λ 80), and the
 // iteration error of DHP. The towed flow is run as the study runs it (until the solver's own
 // steady-state test passes), then from that state
 //   1. the loop with the given settings (what the study gets),
@@ -13,6 +13,7 @@
 //   [--max-updates N] [--flow-tolerance X] [--flow-window N] [--reference-iterations N]
 //   [--towed-reference N] [--threads N] [--csv FILE] [--only-full 1 (only 4)]
 //   [--cost-only 1 (towed, then the study loop with the prescribed and the interactive force)]
+//   [--pressure-relaxation X (1)] [--eddy-viscosity-freeze N (0: never)]
 // Figures: docs/selfprop.md (Iteration error of DHP on the tanker parents).
 #include <fmt/format.h>
 
@@ -232,6 +233,8 @@ int main(int argc, char** argv) {
   std::string model_name = "both";
   std::string save_towed, load_towed;  // --save-towed / --load-towed FILE: the towed state
   bool verbose = false;                // --verbose 1: the loop's progress line per update
+  double pressure_relaxation = 1.0;  // --pressure-relaxation X (the study's default)
+  int eddy_freeze = 0;                // --eddy-viscosity-freeze N (0: never, the study's default)
   int freeze_after = 0;  // --freeze-after N (with --diagnose): load frozen after N SP iterations //
                          // --propeller-model prescribed|interactive|both (cost-only)
   for (int a = 1; a + 1 < argc; a += 2) {
@@ -266,6 +269,10 @@ int main(int argc, char** argv) {
       load_towed = v;
     else if (k == "--verbose")
       verbose = v == "1";
+    else if (k == "--pressure-relaxation")
+      pressure_relaxation = std::atof(v.c_str());
+    else if (k == "--eddy-viscosity-freeze")
+      eddy_freeze = std::atoi(v.c_str());
     else if (k == "--freeze-after")
       freeze_after = std::atoi(v.c_str());
     else if (k == "--towed-reference")
@@ -316,9 +323,11 @@ int main(int argc, char** argv) {
   rs.reynolds = rn;
   rs.model = hullopt::rans::TurbulenceModel::BaldwinLomax;
   rs.max_iterations = 800;
-  rs.pressure_relaxation = 0.5;
-  rs.eddy_viscosity_freeze = 400;
+  rs.pressure_relaxation = pressure_relaxation;
+  rs.eddy_viscosity_freeze = eddy_freeze;
   rs.threads = threads;
+  fmt::print("Baldwin-Lomax, pressure relaxation {:g}, eddy viscosity frozen at {} (0: never)\n",
+             rs.pressure_relaxation, rs.eddy_viscosity_freeze);
   hullopt::rans::Solver solver(hg.grid, rs);
   t0 = Clock::now();
   hullopt::rans::RunReport towed;

@@ -77,10 +77,11 @@ struct RansSpec {
   double residual_drop = 1e-4;
   double force_tolerance = 1e-3;
   int threads = 0;  // per evaluation; 0: all cores / workers
-  // Hull grids converge with a relaxed SIMPLEC pressure and the Baldwin-Lomax eddy viscosity
-  // frozen after a number of iterations (docs/rans.md); the solver's own defaults do not.
-  double pressure_relaxation = 0.5;
-  int freeze_eddy_viscosity = 400;  // 0: never freeze
+  // The solver's defaults: Baldwin-Lomax converges on the hull grids without relaxing the
+  // pressure or freezing the eddy viscosity (docs/rans.md). A freeze makes the self-propelled
+  // answer depend on when it strikes (docs/selfprop.md), so it is off unless asked for.
+  double pressure_relaxation = 1.0;
+  int freeze_eddy_viscosity = 0;  // 0: never freeze
 };
 
 struct SelfPropSpec {
