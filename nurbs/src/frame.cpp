@@ -60,11 +60,14 @@ Eigen::Matrix3d parse_axes(const std::string& spec) {
     if (tok.size() != 1 || tok[0] < 'x' || tok[0] > 'z')
       throw FrameError("--axes '" + spec + "': each entry must be a signed file axis, e.g. -x,y,z");
     const int col = tok[0] - 'x';
-    if (used[static_cast<size_t>(col)]) throw FrameError("--axes '" + spec + "': an axis is used twice");
+    if (used[static_cast<size_t>(col)])
+      throw FrameError("--axes '" + spec + "': an axis is used twice");
     used[static_cast<size_t>(col)] = true;
     r(row++, col) = sign;
   }
-  if (row != 3) throw FrameError("--axes '" + spec + "': give three entries for ship x (aft), y (starboard), z (up)");
+  if (row != 3)
+    throw FrameError("--axes '" + spec +
+                     "': give three entries for ship x (aft), y (starboard), z (up)");
   return r;
 }
 
@@ -93,7 +96,8 @@ Patch reverse_u(const Patch& patch) {
       s.pole(i, j) = patch.surface.pole(s.count_u - 1 - i, j);
       if (s.rational()) s.weights[s.index(i, j)] = patch.surface.weight(s.count_u - 1 - i, j);
     }
-  for (size_t k = 0; k < s.knots_u.size(); ++k) s.knots_u[k] = a + b - patch.surface.knots_u[s.knots_u.size() - 1 - k];
+  for (size_t k = 0; k < s.knots_u.size(); ++k)
+    s.knots_u[k] = a + b - patch.surface.knots_u[s.knots_u.size() - 1 - k];
   for (TrimLoop& loop : out.loops)
     for (Curve& c : loop.segments)
       for (Point3& q : c.poles) q.x() = a + b - q.x();
@@ -108,7 +112,9 @@ void orient_outward(HullSurface& hull) {
       for (const Point3& q : p.surface.poles) b.add(q);
     return (b.hi - b.lo).norm();
   }();
-  for (size_t i = 0; i < hull.patches.size(); ++i) tessellate(hull.patches[i], 2e-4 * size, mesh, static_cast<int>(i));
+  const double chord = 2e-4 * size;
+  for (size_t i = 0; i < hull.patches.size(); ++i)
+    tessellate(hull.patches[i], chord, mesh, static_cast<int>(i));
   // On a half body the rays below never cross y = 0, so the starboard half alone is enough.
   const auto crossings = [&](const Point3& o, const Point3& d) {
     int count = 0;
@@ -126,7 +132,11 @@ void orient_outward(HullSurface& hull) {
       const double v = d.dot(qv) / det;
       if (v < 0 || u + v > 1) continue;
       const double dist = e2.dot(qv) / det;
-      if (dist <= 1e-9 * size) continue;
+      // The tessellation lies up to `chord` off the surface: a ray into the hull from a convex
+      // face (down from the top of KCS's bulb) crossed the face's own chords just below its start,
+      // so the parity flipped and the face was turned inwards (0.1 % of KCS's ∇). Crossings that
+      // close are the start's own face or seam, not the far side of the hull.
+      if (dist <= 3.0 * chord) continue;
       if ((o + dist * d).z() > 0.0) continue;  // only the underwater hull closes the volume
       ++count;
     }
@@ -146,7 +156,8 @@ void orient_outward(HullSurface& hull) {
         const Point3 n = d.su.cross(d.sv);
         if (n.norm() == 0.0 || d.s.z() >= -1e-6 * size) continue;
         const Point3 nn = n.normalized();
-        // Directions that cross neither the waterplane (z = 0) nor, on a half body, the centreplane.
+        // Directions that cross neither the waterplane (z = 0) nor, on a half body, the
+        // centreplane.
         std::vector<Point3> dirs{{1, 0, 0}, {-1, 0, 0}, {0, 0, -1}};
         // Away from the centreplane is always allowed; towards it only on a full body.
         const double out = d.s.y() >= 0 ? 1.0 : -1.0;
@@ -165,7 +176,8 @@ void orient_outward(HullSurface& hull) {
   }
 }
 
-HullSurface to_ship_frame(std::vector<Patch> patches, const FrameOptions& opt, FrameReport& report) {
+HullSurface to_ship_frame(std::vector<Patch> patches, const FrameOptions& opt,
+                          FrameReport& report) {
   if (patches.empty()) throw FrameError("the file has no surface to build a hull from");
   const Box box0 = sample_box(patches);
   const Point3 ext = box0.hi - box0.lo;
@@ -174,14 +186,16 @@ HullSurface to_ship_frame(std::vector<Patch> patches, const FrameOptions& opt, F
     int lon = 0;
     for (int k = 1; k < 3; ++k)
       if (ext[k] > ext[lon]) lon = k;
-    if (lon == 2) throw FrameError("the longest extent is vertical (z): give --axes, e.g. --axes -x,y,z");
+    if (lon == 2)
+      throw FrameError("the longest extent is vertical (z): give --axes, e.g. --axes -x,y,z");
     const int tra = lon == 0 ? 1 : 0;
     r = Eigen::Matrix3d::Zero();
     r(0, lon) = 1.0;
     r(1, tra) = 1.0;
     r(2, 2) = 1.0;
-    report.lines.push_back(std::string("axes: file ") + char('x' + lon) + " longitudinal (longest extent), " +
-                           char('x' + tra) + " transverse, z up (auto)");
+    report.lines.push_back(std::string("axes: file ") + char('x' + lon) +
+                           " longitudinal (longest extent), " + char('x' + tra) +
+                           " transverse, z up (auto)");
   } else {
     r = parse_axes(opt.axes);
     report.lines.push_back("axes: " + opt.axes + " (given)");
@@ -192,16 +206,19 @@ HullSurface to_ship_frame(std::vector<Patch> patches, const FrameOptions& opt, F
   // Bow at the end whose extreme point lies lowest; ship x must grow aft.
   if (opt.axes == "auto") {
     Mesh m;
-    for (size_t i = 0; i < patches.size(); ++i) tessellate(patches[i], 1e-4 * (box.hi - box.lo).norm(), m, static_cast<int>(i));
+    for (size_t i = 0; i < patches.size(); ++i)
+      tessellate(patches[i], 1e-4 * (box.hi - box.lo).norm(), m, static_cast<int>(i));
     const double band = 0.01 * (box.hi.x() - box.lo.x());
-    const double z_lo_end = end_height(m, box.lo.x(), band), z_hi_end = end_height(m, box.hi.x(), band);
+    const double z_lo_end = end_height(m, box.lo.x(), band),
+                 z_hi_end = end_height(m, box.hi.x(), band);
     if (z_hi_end < z_lo_end) {  // bow at +x: ship x = -file x (turn about z to stay right-handed)
       Eigen::Matrix3d flip = Eigen::Matrix3d::Identity();
       flip(0, 0) = -1.0;
       flip(1, 1) = -1.0;
       transform(patches, flip, Point3::Zero());
       r = flip * r;
-      report.lines.push_back("bow: at the file's +longitudinal end (its extreme point is lower), x reversed");
+      report.lines.push_back(
+          "bow: at the file's +longitudinal end (its extreme point is lower), x reversed");
     } else {
       report.lines.push_back("bow: at the file's -longitudinal end (its extreme point is lower)");
     }
@@ -219,13 +236,15 @@ HullSurface to_ship_frame(std::vector<Patch> patches, const FrameOptions& opt, F
   } else {
     half = std::abs(box.lo.y()) <= tol_y || std::abs(box.hi.y()) <= tol_y;
     if (!half && std::abs(box.lo.y() + box.hi.y()) > 0.05 * span_y)
-      throw FrameError("the hull is neither a half body on a centreplane y = 0 nor symmetric about it "
-                       "(y from " + fmt(box.lo.y()) + " to " + fmt(box.hi.y()) + " m): check --axes or give --body");
+      throw FrameError(
+          "the hull is neither a half body on a centreplane y = 0 nor symmetric about it "
+          "(y from " +
+          fmt(box.lo.y()) + " to " + fmt(box.hi.y()) + " m): check --axes or give --body");
   }
   if (half) {
     if (std::abs(box.lo.y()) > tol_y && std::abs(box.hi.y()) > tol_y)
-      throw FrameError("--body half: the patches do not touch a centreplane y = 0 (y from " + fmt(box.lo.y()) +
-                       " to " + fmt(box.hi.y()) + " m)");
+      throw FrameError("--body half: the patches do not touch a centreplane y = 0 (y from " +
+                       fmt(box.lo.y()) + " to " + fmt(box.hi.y()) + " m)");
     if (box.hi.y() <= tol_y) {  // port half: mirror onto starboard
       Eigen::Matrix3d mirror = Eigen::Matrix3d::Identity();
       mirror(1, 1) = -1.0;
@@ -242,17 +261,18 @@ HullSurface to_ship_frame(std::vector<Patch> patches, const FrameOptions& opt, F
   // Design waterline.
   const double keel = box.lo.z();
   double z_wl = 0.0;
-  if (opt.waterline && opt.draft)
-    throw FrameError("give either --draft or --waterline, not both");
+  if (opt.waterline && opt.draft) throw FrameError("give either --draft or --waterline, not both");
   if (opt.waterline) {
     z_wl = *opt.waterline;
     report.lines.push_back("waterline: z = " + fmt(z_wl) + " m in the file (given)");
   } else if (opt.draft) {
     z_wl = keel + *opt.draft;
-    report.lines.push_back("waterline: keel at " + fmt(keel) + " m + draft " + fmt(*opt.draft) + " m (given)");
+    report.lines.push_back("waterline: keel at " + fmt(keel) + " m + draft " + fmt(*opt.draft) +
+                           " m (given)");
   } else if (keel < -0.05 * (box.hi.z() - keel) && box.hi.z() > 0.0) {
     z_wl = 0.0;
-    report.lines.push_back("waterline: z = 0 of the file (keel below and hull above it, ship frame)");
+    report.lines.push_back(
+        "waterline: z = 0 of the file (keel below and hull above it, ship frame)");
   } else {
     throw FrameError("cannot tell the design waterline: the file's keel is at z = " + fmt(keel) +
                      " m; give --draft T (m above the keel) or --waterline Z");
@@ -260,8 +280,8 @@ HullSurface to_ship_frame(std::vector<Patch> patches, const FrameOptions& opt, F
   const double draft = z_wl - keel;
   const double depth = box.hi.z() - keel;
   if (!(draft > 0.0) || draft > depth * 1.0000001)
-    throw FrameError("absurd draft " + fmt(draft) + " m: the hull reaches from the keel to " + fmt(depth) +
-                     " m above it; the waterline must lie inside");
+    throw FrameError("absurd draft " + fmt(draft) + " m: the hull reaches from the keel to " +
+                     fmt(depth) + " m above it; the waterline must lie inside");
 
   // Perpendiculars: AP given, else at the file origin when it lies on the hull, else the
   // aft end of the design waterline; Lpp given, else the waterline length.
@@ -286,9 +306,12 @@ HullSurface to_ship_frame(std::vector<Patch> patches, const FrameOptions& opt, F
     report.lines.push_back("AP: at longitudinal coordinate " + fmt(x_ap) + " m (given)");
   } else if (box.lo.x() < 0.0 && box.hi.x() > 0.0 && std::abs(wl_aft) < 0.06 * length) {
     x_ap = 0.0;
-    report.lines.push_back("AP: at the file's longitudinal origin (it lies on the hull near the aft end of the waterline)");
+    report.lines.push_back(
+        "AP: at the file's longitudinal origin (it lies on the hull near the aft end of the "
+        "waterline)");
   } else {
-    report.lines.push_back("AP: at the aft end of the design waterline (no AP in the file; give --ap)");
+    report.lines.push_back(
+        "AP: at the aft end of the design waterline (no AP in the file; give --ap)");
   }
   double lpp = 0.0;
   if (opt.lpp) {
@@ -296,10 +319,13 @@ HullSurface to_ship_frame(std::vector<Patch> patches, const FrameOptions& opt, F
     report.lines.push_back("Lpp: " + fmt(lpp) + " m (given)");
   } else {
     lpp = x_ap - wl_fwd;
-    report.lines.push_back("Lpp: " + fmt(lpp) + " m (AP to the forward end of the design waterline; give --lpp to set it)");
+    report.lines.push_back(
+        "Lpp: " + fmt(lpp) +
+        " m (AP to the forward end of the design waterline; give --lpp to set it)");
   }
   if (!(lpp > 0.2 * length) || lpp > 1.5 * length)
-    throw FrameError("absurd Lpp " + fmt(lpp) + " m for a hull " + fmt(length) + " m long: give --lpp (m)");
+    throw FrameError("absurd Lpp " + fmt(lpp) + " m for a hull " + fmt(length) +
+                     " m long: give --lpp (m)");
   transform(patches, Eigen::Matrix3d::Identity(), Point3(lpp - x_ap, 0, 0));
 
   HullSurface hull;

@@ -214,6 +214,99 @@ bool integrate_waterline_cut(const Domain& dom, double u0, double u1, double v0,
   return true;
 }
 
+// Where the line s ↦ at(s), s from u0 to u1, crosses a bin boundary of `dom` (the planes x_split,
+// x_from, x_to where finite, and the waterline z = 0): sign changes between three samples, each
+// solved by regula falsi (Illinois). Returns the number of break points written to `cuts`, the
+// ends included, in order along the line; 2 when nothing crosses.
+template <class At>
+int line_cuts(const Domain& dom, double u0, double u1, const At& at, double (&cuts)[8]) {
+  const Point3 p[3] = {at(u0), at(0.5 * (u0 + u1)), at(u1)};
+  const double t[3] = {u0, 0.5 * (u0 + u1), u1};
+  int n = 0;
+  cuts[n++] = u0;
+  const auto level = [&](int which, const Point3& q) {
+    switch (which) {
+      case 0:
+        return q.x() - dom.x_split;
+      case 1:
+        return q.x() - dom.x_from;
+      case 2:
+        return q.x() - dom.x_to;
+      default:
+        return q.z();
+    }
+  };
+  for (int which = 0; which < 4; ++which) {
+    const double plane = which == 0 ? dom.x_split : which == 1 ? dom.x_from : dom.x_to;
+    if (which < 3 && !std::isfinite(plane)) continue;
+    for (int k = 0; k < 2 && n < 7; ++k) {
+      double a = t[k], b = t[k + 1], fa = level(which, p[k]), fb = level(which, p[k + 1]);
+      if ((fa > 0) == (fb > 0) || fa == 0.0 || fb == 0.0) continue;
+      double root = 0.5 * (a + b);
+      int side = 0;
+      for (int it = 0; it < 60; ++it) {
+        root = (a * fb - b * fa) / (fb - fa);
+        const double fr = level(which, at(root));
+        if (std::abs(fr) < 1e-15 || std::abs(b - a) < 1e-14 * std::abs(u1 - u0)) break;
+        if ((fr > 0) == (fb > 0)) {
+          b = root;
+          fb = fr;
+          if (side == -1) fa *= 0.5;
+          side = -1;
+        } else {
+          a = root;
+          fa = fr;
+          if (side == 1) fb *= 0.5;
+          side = 1;
+        }
+      }
+      cuts[n++] = root;
+    }
+  }
+  cuts[n++] = u1;
+  // Insertion sort along the line (at most eight entries).
+  const double dir = u1 >= u0 ? 1.0 : -1.0;
+  for (int i = 1; i < n; ++i)
+    for (int j = i; j > 0 && dir * cuts[j] < dir * cuts[j - 1]; --j)
+      std::swap(cuts[j], cuts[j - 1]);
+  return n;
+}
+
+// A cell (inside the trim) that an x bin boundary crosses: Gauss across, and along every line
+// Gauss on the pieces between the boundaries (line_cuts), each piece in the bin of its middle, so
+// the cut costs no bisection and carries no step inside a Gauss rule. The lines run along the
+// parameter in which x varies most (they cross the planes, not run along them).
+void integrate_cut_cell(const Domain& dom, double u0, double u1, double v0, double v1,
+                        const HydrostaticsOptions& opt, HullIntegrals* out) {
+  const Surface& s = dom.s;
+  const double dx_u =
+      std::abs(point(s, u1, 0.5 * (v0 + v1)).x() - point(s, u0, 0.5 * (v0 + v1)).x());
+  const double dx_v =
+      std::abs(point(s, 0.5 * (u0 + u1), v1).x() - point(s, 0.5 * (u0 + u1), v0).x());
+  const bool inner_v = dx_v >= dx_u;
+  const double o0 = inner_v ? u0 : v0, o1 = inner_v ? u1 : v1;
+  const double i0 = inner_v ? v0 : u0, i1 = inner_v ? v1 : u1;
+  const GaussRule& g = gauss_legendre(opt.gauss_points);
+  const double ho = 0.5 * (o1 - o0);
+  for (size_t k = 0; k < g.nodes.size(); ++k) {
+    const double t = o0 + ho * (1.0 + g.nodes[k]);
+    const auto at = [&](double r) { return inner_v ? point(s, t, r) : point(s, r, t); };
+    double cuts[8];
+    const int ncut = line_cuts(dom, i0, i1, at, cuts);
+    for (int c = 0; c + 1 < ncut; ++c) {
+      const double hi = 0.5 * (cuts[c + 1] - cuts[c]);
+      if (hi == 0.0) continue;
+      const int bin = dom.bin_untrimmed(at(cuts[c] + hi));
+      if (bin < 0) continue;
+      for (size_t m = 0; m < g.nodes.size(); ++m) {
+        const double r = cuts[c] + hi * (1.0 + g.nodes[m]);
+        const SurfaceDerivatives d = inner_v ? derivatives(s, t, r, 1) : derivatives(s, r, t, 1);
+        add_point(d, g.weights[k] * g.weights[m] * ho * hi, out[bin]);
+      }
+    }
+  }
+}
+
 // A cell known to lie wholly inside its patch's trim (the caller has checked): only the
 // waterline and the x bins can cut it.
 void accumulate_untrimmed(const Domain& dom, double u0, double u1, double v0, double v1, int depth,
@@ -223,7 +316,7 @@ void accumulate_untrimmed(const Domain& dom, double u0, double u1, double v0, do
   bool uniform = true, uniform_ignoring_waterline = true;
   // A cell edge lying on x_split (a patch edge at midship) belongs to the cell's side of it:
   // otherwise round-off there would bisect the cell to the last level for nothing.
-  const double split_eps = 1e-12 * (1.0 + std::abs(dom.x_split));
+  const double split_eps = std::isfinite(dom.x_split) ? 1e-12 * (1.0 + std::abs(dom.x_split)) : 0.0;
   const double centre_x = point(dom.s, 0.5 * (u0 + u1), 0.5 * (v0 + v1)).x();
   for (int a = 0; a <= 2; ++a)
     for (int b = 0; b <= 2; ++b) {
@@ -243,6 +336,12 @@ void accumulate_untrimmed(const Domain& dom, double u0, double u1, double v0, do
   if (!uniform && uniform_ignoring_waterline && first_dry >= 0 && depth >= 1 &&
       integrate_waterline_cut(dom, u0, u1, v0, v1, opt, first_dry, out))
     return;
+  // Cut by an x bin boundary (a plane that is not a patch edge, e.g. midship across a shipyard
+  // face): exact cut along lines once the cell is small enough for three samples per line.
+  if (!uniform_ignoring_waterline && first_dry >= -1 && depth >= 2) {
+    integrate_cut_cell(dom, u0, u1, v0, v1, opt, out);
+    return;
+  }
   if (!uniform && depth < opt.max_depth) {
     const double um = 0.5 * (u0 + u1), vm = 0.5 * (v0 + v1);
     accumulate_untrimmed(dom, u0, um, v0, vm, depth + 1, opt, out);
@@ -293,14 +392,27 @@ void integrate_trimmed_cell(const Domain& dom, double u0, double u1, double v0, 
       for (size_t k = 0; k < gt.nodes.size(); ++k) {
         const double t = 0.5 * (1.0 + gt.nodes[k]);
         const double u = a.x() + t * (b.x() - a.x()), v = a.y() + t * dv;
-        const double hs = 0.5 * (u - u0);
-        if (hs == 0.0) continue;
-        for (size_t m = 0; m < g.nodes.size(); ++m) {
-          const double su = u0 + hs * (1.0 + g.nodes[m]);
-          const SurfaceDerivatives d = derivatives(dom.s, su, v, 1);
-          const int bin = dom.bin_untrimmed(d.s);
-          if (bin < 0) continue;
-          add_point(d, sign * 0.5 * gt.weights[k] * dv * g.weights[m] * hs, out[bin]);
+        if (u == u0) continue;
+        // F(u, v) on the line from u0 to u, in pieces between the bin boundaries (x_split,
+        // x_from, x_to, the waterline): a point-by-point bin inside one Gauss rule integrates a
+        // step, which on the long cells of a coarse trimmed face (KCS's flat bottom: one span
+        // over 90 % of the length) moved 0.3 % of the half-body volume across midship.
+        double cuts[8];
+        const int ncut = line_cuts(
+            dom, u0, u, [&](double su) { return point(dom.s, su, v); }, cuts);
+        for (int c = 0; c + 1 < ncut; ++c) {
+          const double a0 = cuts[c], a1 = cuts[c + 1];
+          const double hs = 0.5 * (a1 - a0);
+          if (hs == 0.0) continue;
+          const int bin = ncut > 2 ? dom.bin_untrimmed(point(dom.s, a0 + hs, v)) : -2;
+          if (bin == -1) continue;
+          for (size_t m = 0; m < g.nodes.size(); ++m) {
+            const double su = a0 + hs * (1.0 + g.nodes[m]);
+            const SurfaceDerivatives d = derivatives(dom.s, su, v, 1);
+            const int to = bin == -2 ? dom.bin_untrimmed(d.s) : bin;
+            if (to < 0) continue;
+            add_point(d, sign * 0.5 * gt.weights[k] * dv * g.weights[m] * hs, out[to]);
+          }
         }
       }
     }

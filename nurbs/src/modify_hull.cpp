@@ -81,6 +81,31 @@ double fixed_region_limit(const HullSurface& hull, HalfBody half, double xi_fixe
   return limit;
 }
 
+// Smallest ξ_m that leaves the hull at ξ <= 0 (the other half and the midship section) exactly as
+// it is: a cell reaches ξ < 0 only if one of its poles does, and poles at ξ <= ξ_m do not move, so
+// every pole of such a cell must lie at or inside ξ_m. 0 when midship is a patch edge (the cells
+// of the shifted half only touch it).
+double midship_fixed_limit(const HullSurface& hull, HalfBody half) {
+  const double mid = 0.5 * hull.lpp;
+  const double eps = 1e-12;
+  double limit = 0.0;
+  for (const Patch& patch : hull.patches) {
+    const Surface& s = patch.surface;
+    for (int i = 0; i + s.degree_u < s.count_u; ++i)
+      for (int j = 0; j + s.degree_v < s.count_v; ++j) {
+        double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+        for (int a = 0; a <= s.degree_u; ++a)
+          for (int b = 0; b <= s.degree_v; ++b) {
+            const double xi = xi_of(half, mid, s.pole(i + a, j + b).x());
+            lo = std::min(lo, xi);
+            hi = std::max(hi, xi);
+          }
+        if (lo < -eps && hi > 0.0) limit = std::max(limit, hi);
+      }
+  }
+  return limit;
+}
+
 // Inserts knots so that no knot span is longer in x than `h` (sampled along the span).
 void refine_for_shift(Surface& s, double h) {
   for (const Direction dir : {Direction::u, Direction::v}) {
@@ -109,6 +134,16 @@ void refine_for_shift(Surface& s, double h) {
   }
 }
 
+// Trimmed faces of shipyard files often have coarse nets (a bottom plane of 2 x 2 poles over the
+// whole length) that cannot follow the shift, and their neighbours would part from them. Knot
+// insertion (exact: geometry and trims unchanged) first makes every span short in x.
+HullSurface prepared_for_shift(const HullSurface& hull) {
+  HullSurface out = hull;
+  for (Patch& p : out.patches)
+    if (p.trimmed()) refine_for_shift(p.surface, 0.02 * 0.5 * hull.lpp);
+  return out;
+}
+
 std::string design_text(double dcp, double dlp) {
   return fmt::format("ΔCp = {:.6g}, ΔLp = {:.6g}", dcp, dlp);
 }
@@ -116,14 +151,14 @@ std::string design_text(double dcp, double dlp) {
 }  // namespace
 
 double ShiftPlan::delta(double xi) const {
-  const double lp = curve.lp, e = curve.end;
-  if (xi <= 0.0 || xi >= e) return 0.0;
+  const double lp = curve.lp, e = curve.end, m = curve.start;
+  if (xi <= m || xi >= e) return 0.0;
   if (xi < lp) {
     // The parallel middle body is a cylinder: any monotone map of its sections gives the same
-    // shape, so a cubic that leaves midship with zero slope and meets Eq. 12 at Lp with its slope
+    // shape, so a cubic that leaves ξ_m with zero slope and meets Eq. 12 at Lp with its slope
     // keeps the map C1 (no kink for the control net to smear).
-    const double t = xi / lp;
-    return dlp * t * t * (3.0 - 2.0 * t) + slope_lp * lp * t * t * (t - 1.0);
+    const double t = (xi - m) / (lp - m);
+    return dlp * t * t * (3.0 - 2.0 * t) + slope_lp * (lp - m) * t * t * (t - 1.0);
   }
   const double w = (e - xi) / (e - lp);
   return w * (dlp + beta * (xi - lp));
@@ -195,6 +230,14 @@ ShiftPlan plan_on(const HullSurface& hull, const AreaCurve& base, double dcp, do
         "section shift of the {}: the shifted range [Lp, ξ_e] = [{:.4f}, {:.4f}] is empty; "
         "give an end ξ_e above Lp",
         half_name(half), c.lp, c.end));
+  // The poles that move are those of the refined net apply_shift works on.
+  c.start = midship_fixed_limit(prepared_for_shift(hull), half);
+  if (c.start > c.lp)
+    throw ModifyError(fmt::format(
+        "section shift of the {}: {} would move the other half body and the midship section: "
+        "faces span midship with knot-span cells reaching to ξ = {:.4f}, beyond the parallel "
+        "middle body end Lp = {:.4f} (only a cylinder may be remapped there)",
+        half_name(half), design_text(dcp, dlp), c.start, c.lp));
   const double mid = 0.5 * hull.lpp, lp = c.lp, e = c.end;
   const auto y = [&](double xi) {
     return sectional_area(hull, x_of(half, mid, xi), 4, 1e-5) / c.midship_area;
@@ -217,8 +260,9 @@ ShiftPlan plan_on(const HullSurface& hull, const AreaCurve& base, double dcp, do
   };
   plan.slope_lp = slope(lp) - 1.0;
   plan.min_slope = std::min(slope(lp), slope(e));
-  for (int k = 0; k <= 64 && lp > 0.0; ++k) {
-    const double a = lp * k / 64.0, b = lp * (k + 1) / 64.0;
+  const double m = c.start;
+  for (int k = 0; k < 64 && lp > m; ++k) {
+    const double a = m + (lp - m) * k / 64.0, b = m + (lp - m) * (k + 1) / 64.0;
     plan.min_slope =
         std::min(plan.min_slope,
                  1.0 + (plan.delta(std::min(b, lp * (1 - 1e-12))) - plan.delta(a)) / (b - a));
@@ -235,14 +279,9 @@ HullSurface apply_shift(const HullSurface& hull, const ShiftPlan& plan) {
         fmt::format("section shift of the {}: {} would make sections cross (the map ξ → ξ + δξ has "
                     "slope {:.4g} <= 0); reduce |ΔCp| or |ΔLp|",
                     half_name(plan.curve.half), design_text(plan.dcp, plan.dlp), plan.min_slope));
-  HullSurface out = hull;
+  HullSurface out = prepared_for_shift(hull);
   const double mid = 0.5 * hull.lpp;
   const double sign = plan.curve.half == HalfBody::aft ? 1.0 : -1.0;
-  // Trimmed faces of shipyard files often have coarse nets (a bottom plane of 2 x 2 poles over the
-  // whole length) that cannot follow the shift, and their neighbours would part from them. Knot
-  // insertion (exact: geometry and trims unchanged) first makes every span short in x.
-  for (Patch& p : out.patches)
-    if (p.trimmed()) refine_for_shift(p.surface, 0.02 * mid);
   // Each pole moves with the section its x belongs to; equal poles stay equal, so shared patch
   // edges stay shared, and the spline space (smoothness, trims in (u, v)) is untouched.
   for (Patch& p : out.patches)

@@ -102,9 +102,9 @@ TEST_P(ReferenceHull, TrimmedFaceAreasAgreeWithOcct) {
 }
 
 INSTANTIATE_TEST_SUITE_P(SharedHulls, ReferenceHull,
-                         // KVLCC2 within the issue's 0.1 %. KCS: the trimmed faces integrate to 1.6506 m³ at T = 0.3418 m
-// (our quadrature and OCCT at tight tolerance agree face by face to 1e-6), 0.10 % above the
-// published 1.6489 m³; the 0.1 % of the issue came from OCCT's default, coarser rule.
+                         // KVLCC2 within the issue's 0.1 %. KCS: 1.64872 m³ at T = 0.3418 m, −0.011 % from the
+// published 1.6489 m³ (1.6506, +0.10 %, until the two cap faces on top of the bulb were found
+// turned inwards by the import's ray-parity vote; docs/geometry.md §2).
                          ::testing::Values(Reference{"kvlcc2/ship_kvlcc2.igs", 0.3586, 5.5172, 1.6023, 1e-3, 8.227},
-                                           Reference{"kcs/ship_kcs.igs", 0.3418, 7.2786, 1.6489, 1.5e-3, 9.547}),
+                                           Reference{"kcs/ship_kcs.igs", 0.3418, 7.2786, 1.6489, 5e-4, 9.547}),
                          [](const auto& param_info) { return param_info.index == 0 ? std::string("KVLCC2") : std::string("KCS"); });

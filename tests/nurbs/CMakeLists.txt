@@ -6,4 +6,5 @@ hullopt_test(test_nurbs_blend SOURCES test_blend.cpp LIBS hullopt::nurbs LABELS 
 hullopt_test(test_nurbs_modify_hull SOURCES test_modify_hull.cpp LIBS hullopt::nurbs LABELS nurbs)
 hullopt_test(test_nurbs_refit SOURCES test_refit.cpp LIBS hullopt::nurbs LABELS nurbs)
 hullopt_test(test_nurbs_refit_stations SOURCES test_refit_stations.cpp LIBS hullopt::iges hullopt::nurbs LABELS nurbs slow)
+hullopt_test(test_nurbs_modify_kcs SOURCES test_modify_kcs.cpp LIBS hullopt::iges hullopt::nurbs LABELS nurbs slow)
 hullopt_test(test_nurbs_project SOURCES test_project.cpp LIBS hullopt::nurbs LABELS nurbs)

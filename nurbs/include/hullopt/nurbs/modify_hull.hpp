@@ -28,6 +28,10 @@ struct AreaCurve {
   double lp = 0.0;  // parallel middle body end (half-body fraction)
   double end =
       1.0;  // ξ_e: sections from here outwards stay (the end profile); 1 = the perpendicular
+  // ξ_m: sections up to here stay. 0 when midship is a patch edge; on a face that spans midship
+  // (KCS's bottom plane and side), the outermost pole of the knot-span cells that reach into the
+  // other half, so that the other half and the midship section keep every pole they depend on.
+  double start = 0.0;
   double y_lp = 1.0;  // y at lp
   double midship_area = 0.0;
 };
@@ -35,8 +39,9 @@ struct AreaCurve {
 // Shift function δξ(ξ) = w(ξ) (ΔLp + β (ξ − Lp)) on [Lp, ξ_e] with w = (ξ_e − ξ)/(ξ_e − Lp), which
 // is Eq. 12 of physics.md when ξ_e = 1; 0 beyond ξ_e and on the other half. β is solved so that ∫
 // δξ dy over the parent's measured area curve is ΔCp. On the parallel middle body (a cylinder,
-// where every monotone map gives the same shape) a cubic from δ = δ' = 0 at midship to Eq. 12's
-// value ΔLp and slope at Lp, instead of the linear ΔLp ξ/Lp: the map stays C1 there.
+// where every monotone map gives the same shape) a cubic from δ = δ' = 0 at ξ_m (midship, or the
+// end of the cells that reach across it) to Eq. 12's value ΔLp and slope at Lp, instead of the
+// linear ΔLp ξ/Lp: the map stays C1 there, and 0 on [0, ξ_m].
 struct ShiftPlan {
   AreaCurve curve;
   double dcp = 0.0;  // ΔCp (absolute)
