@@ -231,30 +231,55 @@ void line_sweep(const Stencil& A, int dir, std::span<const double> b, std::span<
 void Multigrid::build(const Stencil& fine, int line_dir, int threads) {
   dir_ = line_dir;
   threads_ = threads;
-  levels_.clear();
-  levels_.push_back({});
-  levels_[0].A = fine;
-  while (levels_.size() < 16) {
-    const Stencil& F = levels_.back().A;
-    const Dims& fd = F.dims;
-    if (fd.size() <= 64) break;
-    Dims cd;
-    std::array<int, 3> factor{};
-    bool coarsened = false;
+  // The hierarchy (sizes, parents) depends on the grid only: set it up on the first call and
+  // when the grid changes; later calls only sum the new coefficients into it.
+  if (levels_.empty() || levels_[0].A.dims.n != fine.dims.n) {
+    levels_.clear();
+    levels_.push_back({});
+    levels_[0].A.resize(fine.dims);
+    while (levels_.size() < 16) {
+      const Dims fd = levels_.back().A.dims;
+      if (fd.size() <= 64) break;
+      Dims cd;
+      std::array<int, 3> factor{};
+      bool coarsened = false;
+      for (std::size_t e = 0; e < 3; ++e) {
+        factor[e] = fd.n[e] > 1 ? 2 : 1;
+        cd.n[e] = fd.n[e] > 1 ? (fd.n[e] + 1) / 2 : 1;
+        coarsened = coarsened || cd.n[e] < fd.n[e];
+      }
+      if (!coarsened) break;
+      std::vector<int> parent(fd.size());
+      for (std::size_t c = 0; c < fd.size(); ++c) {
+        const auto ijk = coords(fd, c);
+        parent[c] =
+            ijk[0] / factor[0] + cd.n[0] * (ijk[1] / factor[1] + cd.n[1] * (ijk[2] / factor[2]));
+      }
+      levels_.back().parent = std::move(parent);
+      levels_.back().factor = factor;
+      levels_.push_back({});
+      levels_.back().A.resize(cd);
+    }
+    for (auto& L : levels_) {
+      L.x.assign(L.A.dims.size(), 0.0);
+      L.b.assign(L.A.dims.size(), 0.0);
+      L.r.assign(L.A.dims.size(), 0.0);
+    }
+  }
+  {
+    Stencil& A0 = levels_[0].A;
+    std::copy(fine.ap.begin(), fine.ap.end(), A0.ap.begin());
     for (std::size_t e = 0; e < 3; ++e) {
-      factor[e] = fd.n[e] > 1 ? 2 : 1;
-      cd.n[e] = fd.n[e] > 1 ? (fd.n[e] + 1) / 2 : 1;
-      coarsened = coarsened || cd.n[e] < fd.n[e];
+      std::copy(fine.lo[e].begin(), fine.lo[e].end(), A0.lo[e].begin());
+      std::copy(fine.hi[e].begin(), fine.hi[e].end(), A0.hi[e].begin());
     }
-    if (!coarsened) break;
-    std::vector<int> parent(fd.size());
-    for (std::size_t c = 0; c < fd.size(); ++c) {
-      const auto ijk = coords(fd, c);
-      parent[c] =
-          ijk[0] / factor[0] + cd.n[0] * (ijk[1] / factor[1] + cd.n[1] * (ijk[2] / factor[2]));
-    }
-    Stencil C;
-    C.resize(cd);
+  }
+  for (std::size_t l = 0; l + 1 < levels_.size(); ++l) {
+    const Stencil& F = levels_[l].A;
+    Stencil& C = levels_[l + 1].A;
+    const Dims& fd = F.dims;
+    const Dims& cd = C.dims;
+    const std::array<int, 3> factor = levels_[l].factor;
     const std::array<std::size_t, 3> st{fd.stride(0), fd.stride(1), fd.stride(2)};
 #pragma omp parallel for num_threads(threads_for(cd.size(), threads)) schedule(static)
     for (std::size_t cc = 0; cc < cd.size(); ++cc) {
@@ -290,14 +315,6 @@ void Multigrid::build(const Stencil& fine, int line_dir, int threads) {
         C.hi[e][cc] = hi[e];
       }
     }
-    levels_.back().parent = std::move(parent);
-    levels_.push_back({});
-    levels_.back().A = std::move(C);
-  }
-  for (auto& L : levels_) {
-    L.x.assign(L.A.dims.size(), 0.0);
-    L.b.assign(L.A.dims.size(), 0.0);
-    L.r.assign(L.A.dims.size(), 0.0);
   }
 }
 

@@ -65,7 +65,8 @@ class Multigrid {
  private:
   struct Level {
     Stencil A;
-    std::vector<int> parent;  // fine cell -> coarse cell of the next level
+    std::vector<int> parent;             // fine cell -> coarse cell of the next level
+    std::array<int, 3> factor{1, 1, 1};  // cells merged per direction into the next level
     std::vector<double> x, b, r;
   };
   void cycle(std::size_t l);

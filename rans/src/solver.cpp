@@ -70,6 +70,8 @@ struct Solver::Impl {
   std::vector<double> sweep_x, pc_work, mres_work, prhs_work, absm_work;
   std::array<std::vector<double>, 3> face_diff;  // interior faces: mu_f |S|^2 / (S·d)
   std::array<std::vector<Vec3>, 3> face_src;     // interior faces: explicit terms, lower cell
+  std::array<std::vector<Vec3>, 3> face_u;       // interior faces: interpolated velocity
+  std::array<std::vector<double>, 3> face_p;     // interior faces: interpolated pressure
   std::array<std::vector<Vec3>, 3> inflow_u;     // per face (only boundary faces used)
   detail::Stencil A, Pc;
   detail::Multigrid mg;
@@ -115,40 +117,6 @@ struct Solver::Impl {
     }
   }
 
-  void compute_gradients() {
-#pragma omp parallel for num_threads(ntc) schedule(static)
-    for (std::size_t c = 0; c < nc; ++c) {
-      const auto ijk = m.ijk(c);
-      Mat3 gu = Mat3::Zero();
-      Vec3 gp = Vec3::Zero();
-      faces_of(c, ijk, [&](std::size_t d, int hi, std::size_t f, std::size_t nb, double sign) {
-        const FaceSet& F = m.faces[d];
-        const FaceKind kind = F.kind[f];
-        const Vec3 So = sign * F.S[f];
-        if (kind == FaceKind::Degenerate) return;
-        if (kind == FaceKind::Interior) {
-          const double w = hi == 1 ? F.fx[f] : 1.0 - F.fx[f];  // weight of this cell
-          gu += (w * U[c] + (1.0 - w) * U[nb]) * So.transpose();
-          double pf = w * p[c] + (1.0 - w) * p[nb];
-          // Balanced body force: the face pressure extrapolated from each side with grad p = f,
-          // so a force that ends at a face (actuator disk) gives its cells grad p = f and the
-          // cells beside it none, instead of smearing the jump over four cells.
-          if (!body.empty())
-            pf += w * body[c].dot(F.xf[f] - m.xc[c]) + (1.0 - w) * body[nb].dot(F.xf[f] - m.xc[nb]);
-          gp += pf * So;
-          return;
-        }
-        const Vec3 n = So.normalized();
-        gu += boundary_velocity(kind, d, f, c, n) * So.transpose();
-        double pb = kind == FaceKind::Outflow ? 0.0 : p[c];
-        if (!body.empty() && kind != FaceKind::Outflow) pb += body[c].dot(F.xf[f] - m.xc[c]);
-        gp += pb * So;
-      });
-      gradU[c] = gu / m.vol[c];
-      gradp[c] = gp / m.vol[c];
-    }
-  }
-
   // Calls fn(d, f, L, U) for every interior face f of direction d, L and U = L + stride(d) the
   // cells below and above it (parallel over faces).
   template <class Fn>
@@ -168,6 +136,51 @@ struct Solver::Impl {
                                          (a[1] + static_cast<std::size_t>(m.cells.n[1]) * a[2]);
         fn(d, f, L, L + st);
       }
+    }
+  }
+
+  // Green-Gauss gradients of u and p. The interior faces' values are interpolated once per face
+  // (face_u, face_p), then each cell sums its six faces.
+  void compute_gradients() {
+    for (std::size_t d = 0; d < 3; ++d) {
+      face_u[d].resize(m.faces[d].dims.size());
+      face_p[d].resize(m.faces[d].dims.size());
+    }
+    for_interior_faces([&](std::size_t d, std::size_t f, std::size_t L, std::size_t Uc) {
+      const FaceSet& F = m.faces[d];
+      const double w = F.fx[f];  // weight of the lower cell
+      face_u[d][f] = w * U[L] + (1.0 - w) * U[Uc];
+      double pf = w * p[L] + (1.0 - w) * p[Uc];
+      // Balanced body force: the face pressure extrapolated from each side with grad p = f,
+      // so a force that ends at a face (actuator disk) gives its cells grad p = f and the
+      // cells beside it none, instead of smearing the jump over four cells.
+      if (!body.empty())
+        pf += w * body[L].dot(F.xf[f] - m.xc[L]) + (1.0 - w) * body[Uc].dot(F.xf[f] - m.xc[Uc]);
+      face_p[d][f] = pf;
+    });
+#pragma omp parallel for num_threads(ntc) schedule(static)
+    for (std::size_t c = 0; c < nc; ++c) {
+      const auto ijk = m.ijk(c);
+      Mat3 gu = Mat3::Zero();
+      Vec3 gp = Vec3::Zero();
+      faces_of(c, ijk, [&](std::size_t d, int, std::size_t f, std::size_t, double sign) {
+        const FaceSet& F = m.faces[d];
+        const FaceKind kind = F.kind[f];
+        if (kind == FaceKind::Degenerate) return;
+        const Vec3 So = sign * F.S[f];
+        if (kind == FaceKind::Interior) {
+          gu += face_u[d][f] * So.transpose();
+          gp += face_p[d][f] * So;
+          return;
+        }
+        const Vec3 n = So.normalized();
+        gu += boundary_velocity(kind, d, f, c, n) * So.transpose();
+        double pb = kind == FaceKind::Outflow ? 0.0 : p[c];
+        if (!body.empty() && kind != FaceKind::Outflow) pb += body[c].dot(F.xf[f] - m.xc[c]);
+        gp += pb * So;
+      });
+      gradU[c] = gu / m.vol[c];
+      gradp[c] = gp / m.vol[c];
     }
   }
 
