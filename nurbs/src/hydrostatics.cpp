@@ -316,13 +316,17 @@ void accumulate_untrimmed(const Domain& dom, double u0, double u1, double v0, do
   bool uniform = true, uniform_ignoring_waterline = true;
   // A cell edge lying on x_split (a patch edge at midship) belongs to the cell's side of it:
   // otherwise round-off there would bisect the cell to the last level for nothing.
-  const double split_eps = std::isfinite(dom.x_split) ? 1e-12 * (1.0 + std::abs(dom.x_split)) : 0.0;
+  // The same for x_from and x_to (measure_area_curve integrates from a midship patch edge).
+  const auto on_plane = [](double x, double plane) {
+    return std::isfinite(plane) && std::abs(x - plane) <= 1e-12 * (1.0 + std::abs(plane));
+  };
   const double centre_x = point(dom.s, 0.5 * (u0 + u1), 0.5 * (v0 + v1)).x();
   for (int a = 0; a <= 2; ++a)
     for (int b = 0; b <= 2; ++b) {
       const double u = u0 + (u1 - u0) * a / 2.0, v = v0 + (v1 - v0) * b / 2.0;
       Point3 p = point(dom.s, u, v);
-      if (std::abs(p.x() - dom.x_split) <= split_eps) p.x() = centre_x;
+      if (on_plane(p.x(), dom.x_split) || on_plane(p.x(), dom.x_from) || on_plane(p.x(), dom.x_to))
+        p.x() = centre_x;
       const int k = dom.bin(u, v, p);
       p.z() = std::min(p.z(), 0.0);
       const int k_dry = dom.bin(u, v, p);

@@ -106,15 +106,17 @@ double midship_fixed_limit(const HullSurface& hull, HalfBody half) {
   return limit;
 }
 
-// Inserts knots so that no knot span is longer in x than `h` (sampled along the span).
-void refine_for_shift(Surface& s, double h) {
+// Inserts knots so that no knot span is longer in x than `h` (sampled along the span), in the
+// spans that reach into [x_lo, x_hi].
+void refine_for_shift(Surface& s, double h, double x_lo = -std::numeric_limits<double>::infinity(),
+                      double x_hi = std::numeric_limits<double>::infinity()) {
   for (const Direction dir : {Direction::u, Direction::v}) {
     const std::vector<double>& k = dir == Direction::u ? s.knots_u : s.knots_v;
     const int p = dir == Direction::u ? s.degree_u : s.degree_v;
     std::vector<double> extra;
     for (size_t i = static_cast<size_t>(p); i + 1 < k.size() - static_cast<size_t>(p); ++i) {
       if (k[i + 1] <= k[i]) continue;
-      double extent = 0.0;
+      double extent = 0.0, span_lo = std::numeric_limits<double>::infinity(), span_hi = -span_lo;
       for (int m = 0; m <= 8; ++m) {
         const double o = dir == Direction::u ? s.v_min() + (s.v_max() - s.v_min()) * m / 8.0
                                              : s.u_min() + (s.u_max() - s.u_min()) * m / 8.0;
@@ -126,7 +128,10 @@ void refine_for_shift(Surface& s, double h) {
           hi = std::max(hi, x);
         }
         extent = std::max(extent, hi - lo);
+        span_lo = std::min(span_lo, lo);
+        span_hi = std::max(span_hi, hi);
       }
+      if (span_hi < x_lo || span_lo > x_hi) continue;
       const int n = std::min(64, static_cast<int>(std::ceil(extent / h)) - 1);
       for (int j = 1; j <= n; ++j) extra.push_back(k[i] + (k[i + 1] - k[i]) * j / (n + 1));
     }
@@ -140,7 +145,13 @@ void refine_for_shift(Surface& s, double h) {
 HullSurface prepared_for_shift(const HullSurface& hull) {
   HullSurface out = hull;
   for (Patch& p : out.patches)
-    if (p.trimmed()) refine_for_shift(p.surface, 0.02 * 0.5 * hull.lpp);
+    if (p.trimmed()) {
+      const double mid = 0.5 * hull.lpp;
+      refine_for_shift(p.surface, 0.02 * mid);
+      // Finer still across midship, so that the cells of a face spanning it reach little into the
+      // shifted half (ξ_m, below): KCS's fore parallel middle body is only 0.024 long.
+      refine_for_shift(p.surface, 0.002 * mid, 0.97 * mid, 1.03 * mid);
+    }
   return out;
 }
 

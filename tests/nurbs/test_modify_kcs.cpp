@@ -9,6 +9,7 @@
 #include <limits>
 
 #include "hullopt/iges/iges.hpp"
+#include "hullopt/nurbs/evaluate.hpp"
 #include "hullopt/nurbs/frame.hpp"
 #include "hullopt/nurbs/hull.hpp"
 #include "hullopt/nurbs/modify_hull.hpp"
@@ -77,7 +78,7 @@ TEST_F(Kcs, AfterBodyShiftMeetsCpAndLpAndLeavesTheForeBody) {
                        Case{0.005, 0.0}}) {
     SCOPED_TRACE(::testing::Message() << "ΔCp " << c.dcp << ", ΔLp " << c.dlp);
     const ShiftPlan plan = plan_shift(h, HalfBody::aft, c.dcp, c.dlp);
-    // The bottom plane and the side face span midship: their cells reach ξ = 0.026 aft.
+    // The bottom plane and the side face span midship: their cells reach ξ_m = 0.004 aft.
     EXPECT_GT(plan.curve.start, 0.0);
     EXPECT_LT(plan.curve.start, plan.curve.lp);
     const HullSurface m = apply_shift(h, plan);
@@ -85,10 +86,25 @@ TEST_F(Kcs, AfterBodyShiftMeetsCpAndLpAndLeavesTheForeBody) {
     // Measured on the modified surface (issue 3: Cp + ΔCp within 2e-4, Lp + ΔLp within 2e-3).
     EXPECT_NEAR(h1.cp_aft - h0.cp_aft, c.dcp, 2e-4);                      // measured within 4e-5
     EXPECT_NEAR(h1.pmb_fraction_aft - h0.pmb_fraction_aft, c.dlp, 2e-3);  // within 2.7e-4
-    // Fore body and midship untouched: no pole they depend on moves.
-    EXPECT_NEAR(h1.cp_fwd, h0.cp_fwd, 1e-12);
+    // Fore body and midship untouched: no pole they depend on moves. The faces are refined by
+    // knot insertion first, so their points agree to round-off at equal (u, v), and the
+    // quadrature runs on other cells (Cp_fwd agrees to 8e-9).
+    EXPECT_NEAR(h1.cp_fwd, h0.cp_fwd, 1e-7);
     EXPECT_NEAR(h1.midship_area / h0.midship_area, 1.0, 1e-12);
     EXPECT_NEAR(h1.pmb_x_fwd, h0.pmb_x_fwd, 1e-9 * h.lpp);
+    double moved = 0.0;
+    for (size_t k = 0; k < h.patches.size(); ++k) {
+      const Surface& a = h.patches[k].surface;
+      const Surface& b = m.patches[k].surface;
+      for (int i = 0; i <= 40; ++i)
+        for (int j = 0; j <= 40; ++j) {
+          const double u = a.u_min() + (a.u_max() - a.u_min()) * i / 40.0,
+                       v = a.v_min() + (a.v_max() - a.v_min()) * j / 40.0;
+          const Point3 p = point(a, u, v);
+          if (p.x() <= 0.5 * h.lpp) moved = std::max(moved, (point(b, u, v) - p).norm());
+        }
+    }
+    EXPECT_LT(moved, 1e-12 * h.lpp);
     // Both ends of the after body stay: the AP's section and the stern profile, the beam.
     EXPECT_NEAR(sectional_area(m, h.lpp, 12, 1e-9), sectional_area(h, h.lpp, 12, 1e-9), 1e-12);
     EXPECT_NEAR(h1.beam, h0.beam, 1e-6 * h0.beam);
@@ -97,11 +113,41 @@ TEST_F(Kcs, AfterBodyShiftMeetsCpAndLpAndLeavesTheForeBody) {
   }
 }
 
-TEST_F(Kcs, ForeBodyShiftIsRejectedWithTheReason) {
-  // KCS's fore parallel middle body is 0.024 of the half length, shorter than the cells of the
-  // faces that span midship (0.0243): any shift there would move the after body and A_M.
+TEST_F(Kcs, ForeBodyShiftToo) {
+  // The fore parallel middle body is only 0.024 of the half length; with the spanning faces'
+  // knots refined across midship their cells reach ξ_m = 0.0045 into it.
+  const HullSurface& h = kcs();
+  const Hydrostatics& h0 = kcs_hydrostatics();
+  const ShiftPlan plan = plan_shift(h, HalfBody::fore, 0.01, 0.0);
+  EXPECT_LT(plan.curve.start, plan.curve.lp);
+  const HullSurface m = apply_shift(h, plan);
+  const Hydrostatics h1 = hydrostatics(m);
+  EXPECT_NEAR(h1.cp_fwd - h0.cp_fwd, 0.01, 2e-4);  // measured −6e-6
+  EXPECT_NEAR(h1.cp_aft, h0.cp_aft, 1e-7);
+  EXPECT_NEAR(h1.pmb_fraction_fwd, h0.pmb_fraction_fwd, 2e-3);
+}
+
+TEST(ShiftAcrossMidship, RejectedWhenAFaceSpansMidshipWithoutAParallelMiddleBody) {
+  // A Wigley hull as one biquadratic Bezier patch: its only cell reaches from bow to stern, so no
+  // pole can move without moving the other half; the shift must say so, not move it.
+  Surface s;
+  s.degree_u = s.degree_v = 2;
+  s.knots_u = s.knots_v = {0, 0, 0, 1, 1, 1};
+  s.count_u = s.count_v = 3;
+  const double L = 2.0, B = 0.2, T = 0.125;
+  const double c[3] = {0.0, 2.0, 0.0}, d[3] = {0.0, 1.0, 1.0};  // y = B/2 · 4u(1−u) · (1 − (z/T)²)
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j)
+      s.poles.emplace_back(0.5 * L * i, 0.5 * B * c[i] * d[j], -T + 0.5 * T * j);
+  HullSurface h;
+  h.lpp = L;
+  h.draft = T;
+  h.patches.push_back({s, {}});
+  orient_outward(h);
   try {
-    (void)shift_sections(kcs(), HalfBody::fore, 0.01, 0.0);
+    ShiftOptions o;
+    o.end = 0.9;  // past the automatic end's own rejection (the cell reaches the perpendicular too)
+    (void)shift_sections(h, HalfBody::aft, 0.005, 0.0, o);
     FAIL() << "expected a ModifyError";
   } catch (const ModifyError& e) {
     EXPECT_NE(std::string(e.what()).find("midship"), std::string::npos) << e.what();
