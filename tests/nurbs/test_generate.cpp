@@ -129,6 +129,29 @@ TEST(Generate, FairWaterlinesAndSections) {
   }
 }
 
+// The waviness of the default parents' stern stations (issue 2: V 8 inflections at x/Lpp 0.94, U 6)
+// is the girthwise least-squares fit, not the analytic form: 18 poles around the girth cannot
+// follow the heel/boss/counter sections and ring; along the length (60 poles) nothing changes,
+// girthwise 33 poles (30 spans, still nested in the refit layout's 60) bring every station aft of
+// x/Lpp 0.88 to at most 4, as the designed bulb and boss sections forward of it.
+TEST(Generate, FinerGirthNetMakesTheSternStationsFair) {
+  for (double stern : {0.0, 1.0}) {
+    TankerParameters p;
+    p.stern = stern;
+    p.poles_v = 33;
+    const HullSurface h = generate_tanker(p);
+    for (double xf : {0.88, 0.9, 0.92, 0.94, 0.95, 0.96, 0.97, 0.98})
+      for (const Patch& patch : h.patches)
+        for (const auto& pl : plane_section(patch, {{xf * h.lpp, 0, 0}, {1, 0, 0}}, 16)) {
+          std::vector<Point3> under;
+          for (const Point3& q : pl.points)
+            if (q.z() < 0) under.push_back(q);
+          EXPECT_LE(curvature_sign_changes(under, 0, 0.01, 0.01 * h.draft), 4)
+              << "station x/L " << xf << " stern " << stern;
+        }
+  }
+}
+
 TEST(Generate, RejectsAbsurdParameters) {
   TankerParameters p;
   p.stern = 1.5;
