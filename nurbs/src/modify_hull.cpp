@@ -100,7 +100,7 @@ double midship_fixed_limit(const HullSurface& hull, HalfBody half) {
             lo = std::min(lo, xi);
             hi = std::max(hi, xi);
           }
-        if (lo < -eps && hi > 0.0) limit = std::max(limit, hi);
+        if (lo < -eps && hi > eps) limit = std::max(limit, hi);
       }
   }
   return limit;
