@@ -82,6 +82,17 @@ bool HullProjector::newton(const Point3& q, int patch, double& u, double& v) con
   return true;
 }
 
+std::optional<HullProjector::Hit> HullProjector::project_local(const Point3& q,
+                                                               const Hit& start) const {
+  if (start.patch < 0) return std::nullopt;
+  double u = start.u, v = start.v;
+  (void)newton(q, start.patch, u, v);
+  const auto& patch = hull_->patches[static_cast<std::size_t>(start.patch)];
+  if (patch.trimmed() && !nurbs::inside_trim(trims_[static_cast<std::size_t>(start.patch)], {u, v}))
+    return std::nullopt;
+  return Hit{nurbs::point(patch.surface, u, v), normal(start.patch, u, v), start.patch, u, v};
+}
+
 HullProjector::Hit HullProjector::project(const Point3& q) const {
   const auto order = nearest_samples(q);
   Hit best;
@@ -437,8 +448,66 @@ struct Cap {
 
 }  // namespace
 
+namespace {
+// A cap quad's corner is poor below this: the sine of the corner angle in 3D, signed by the
+// grid's own normal (1 for a right angle, 0 for a straight corner, < 0 for a reflex one). The
+// untangling starts only where a corner is reflex (no cap of the generated parents at any
+// level, nor of the 36 designs of the box; KVLCC2's coarse stern bulb: 4 reflex, 8 poor, down
+// to -0.17) and then runs until no corner is poor.
+constexpr double kMinCapCorner = 0.15;
+constexpr int kUntangleSweeps = 60;
+}  // namespace
+
+// The middle stations need not be filled yet (one-sided normals at the cap boundary stations).
+CapTangle tangled_cap_quads(const SurfaceGrid& g, std::vector<char>* mark) {
+  const int ni = g.ni, nh = g.nh;
+  // The grid's own normal at a point (central differences, keel mirrored): the NURBS normals of
+  // a shipyard file need not agree in sign between its patches.
+  auto normal = [&](int i, int h) {
+    // One-sided at the cap boundary stations (the middle stations are not there yet).
+    const int ip = i == g.bow_cap ? i : std::min(i + 1, ni - 1),
+              im = i == ni - 1 - g.stern_cap ? i : std::max(i - 1, 0);
+    const Point3 ti = g.at(ip, h) - g.at(im, h);
+    Point3 below = h > 0 ? g.at(i, h - 1) : g.at(i, 1);
+    if (h == 0) below.y() = -below.y();
+    const Point3 n = ((h + 1 < nh ? g.at(i, h + 1) : g.at(i, h)) - below).cross(ti);
+    return n.norm() > 0 ? Point3(n.normalized()) : n;
+  };
+  auto corner = [&](int i, int h, int ia, int ha, int ib, int hb) {
+    const Point3 p = g.at(i, h);
+    const Point3 a = g.at(ia, ha) - p, b = g.at(ib, hb) - p;
+    if (a.norm() <= 0 || b.norm() <= 0) return 0.0;
+    return a.normalized().cross(b.normalized()).dot(normal(i, h));
+  };
+  auto quad_min = [&](int i, int h, double sign) {
+    return std::min({sign * corner(i, h, i + 1, h, i, h + 1),
+                     sign * corner(i + 1, h, i + 1, h + 1, i, h),
+                     sign * corner(i + 1, h + 1, i, h + 1, i + 1, h),
+                     sign * corner(i, h + 1, i, h, i + 1, h + 1)});
+  };
+  std::vector<int> rows;
+  for (int i = 1; i + 1 <= g.bow_cap; ++i) rows.push_back(i);
+  for (int i = ni - 1 - g.stern_cap; i + 2 < ni; ++i) rows.push_back(i);
+  // With the grid's own normal (d/dh x d/di) a valid corner is negative.
+  const double sign = -1.0;
+  CapTangle n;
+  for (int i : rows)
+    for (int h = 0; h + 1 < nh; ++h)
+      if (const double q = quad_min(i, h, sign); q < kMinCapCorner) {
+        if (q < 0.0) ++n.reflex;
+        ++n.poor;
+        if (mark)  // its corners and one ring around them
+          for (int di = -1; di <= 2; ++di)
+            for (int dh = -1; dh <= 2; ++dh)
+              if (i + di >= 0 && i + di < ni && h + dh >= 0 && h + dh < nh)
+                (*mark)[static_cast<std::size_t>(i + di + ni * (h + dh))] = 1;
+      }
+  return n;
+}
+
 SurfaceGrid make_surface_grid(const nurbs::HullSurface& hull, const HullProjector& projector,
-                              int ni, int nh, std::optional<double> x_cluster, int cap_sweeps) {
+                              int ni, int nh, std::optional<double> x_cluster, int cap_sweeps,
+                              bool untangle_caps) {
   const double L = hull.lpp;
   const double tol = 1e-3 * L;  // chaining gap: trimmed multi-patch files leave small seams
   if (ni < 8 || nh < 4)
@@ -714,6 +783,39 @@ SurfaceGrid make_surface_grid(const nurbs::HullSurface& hull, const HullProjecto
         even_out(ids);
       }
   };
+  // Untangling: a frontal grid seen on a surface nearly parallel to x (KVLCC2's stern bulb top
+  // and aperture under a deep, narrow skeg section, where rays from the pole and the girths run
+  // nearly parallel in the frontal plane) can lift into quads with a corner near 180 degrees or
+  // reflex in 3D, and no marching direction gives the wall cells on them a positive volume.
+  // Only there (the generated hulls have none), the corners of such quads and one ring around
+  // them get surface Laplace sweeps in 3D, re-projected by Newton on the point's own patch (a
+  // lift along x turns a small frontal step into a large x step on such a surface, and a global
+  // closest point jumps across the aperture). Keel and waterline rows stay.
+  auto untangle = [&] {
+    std::vector<char> mark(g.points.size(), 0);
+    for (int sweep = 0; sweep < kUntangleSweeps; ++sweep) {
+      std::fill(mark.begin(), mark.end(), 0);
+      const CapTangle t = tangled_cap_quads(g, &mark);
+      // Started only by a reflex corner; then on until no corner is poor.
+      if ((sweep == 0 && t.reflex == 0) || t.poor == 0) return;
+      for (int pass = 0; pass < 2; ++pass) {
+        const auto [i0, i1] = cap_rows(pass);
+        for (int i = i0; i <= i1; ++i)
+          for (int h = 1; h + 1 < nh; ++h) {
+            const std::size_t n = static_cast<std::size_t>(i + ni * h);
+            if (!mark[n] || hits[n].patch < 0) continue;
+            const Point3 p = g.points[n];
+            const Point3 avg =
+                0.25 * (g.at(i - 1, h) + g.at(i + 1, h) + g.at(i, h - 1) + g.at(i, h + 1));
+            const auto hit = projector.project_local(p + 0.5 * (avg - p), hits[n]);
+            if (!hit || !(hit->point.y() > 0.0) || hit->point.z() > 0.0) continue;
+            hits[n] = *hit;
+            set(i, h, *hit);
+            front[n] = Point2(hit->point.y(), hit->point.z());
+          }
+      }
+    }
+  };
   // Rays and girths evened out in turn (3D arc length), then the weighted Laplace and the girths
   // once more.
   for (int round = 0; round < 3; ++round) {
@@ -722,6 +824,7 @@ SurfaceGrid make_surface_grid(const nurbs::HullSurface& hull, const HullProjecto
   }
   laplace(cap_sweeps);
   even_girths();
+  if (untangle_caps) untangle();
   // Middle stations. Their end spacing is the geometric mean of the smallest and the largest
   // 3D spacing of the cap's last two stations over the girth, so the i expansion ratio at the
   // cap boundary is as small on the short lines (the waterline at a blunt stem) as on the long

@@ -26,6 +26,10 @@ class HullProjector {
   /// waterplane z = 0), or on the point hull ∩ {y = 0, z = 0} when both flags are set.
   [[nodiscard]] Hit project_constrained(const Point3& q, bool y0, bool z0) const;
   [[nodiscard]] Point3 normal(int patch, double u, double v) const;
+  /// Closest point on the patch of `start`, Newton from its (u, v): stays on that sheet (a
+  /// global closest point may jump across a narrow gap such as a propeller aperture). Empty
+  /// when the solution leaves the patch's trimmed region.
+  [[nodiscard]] std::optional<Hit> project_local(const Point3& q, const Hit& start) const;
   /// The hull point S with S_y = y and S_z = z nearest to x_guess in x: the hull seen at (y, z)
   /// along the x axis (no sideways drift, so a point off the centreplane never lands on the
   /// profile edge). `start` (a previous hit) is tried first. Empty when no Newton solve converges.
@@ -76,8 +80,19 @@ struct SurfaceGrid {
 
 /// ni stations, nh half-girth points; stations cluster toward x_cluster (propeller) when given.
 /// cap_sweeps: weighted Laplace sweeps of the caps in their frontal coordinates (and of the cap
-/// boundary stations on the surface).
+/// boundary stations on the surface). untangle_caps: the 3D untangling of cap quads with a
+/// reflex corner (off only to test that it acts only where needed).
 SurfaceGrid make_surface_grid(const nurbs::HullSurface& hull, const HullProjector& projector,
-                              int ni, int nh, std::optional<double> x_cluster, int cap_sweeps = 12);
+                              int ni, int nh, std::optional<double> x_cluster, int cap_sweeps = 12,
+                              bool untangle_caps = true);
+
+struct CapTangle {
+  int reflex = 0;  ///< cap quads with a straight or reflex corner in 3D
+  int poor = 0;    ///< cap quads with a corner whose sine is below 0.15
+};
+/// Quads of the polar caps (pole ring to cap boundary station) whose corners are reflex or poor,
+/// each corner's sine taken against the grid's own normal; `mark` (size ni * nh), when given,
+/// gets the corners of every poor quad and one ring around them.
+CapTangle tangled_cap_quads(const SurfaceGrid& g, std::vector<char>* mark = nullptr);
 
 }  // namespace hullopt::grid::detail

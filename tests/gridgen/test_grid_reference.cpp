@@ -5,10 +5,12 @@
 #include <algorithm>
 #include <cstdio>
 #include <filesystem>
+#include <limits>
 
 #include "hullopt/grid/hull_grid.hpp"
 #include "hullopt/iges/iges.hpp"
 #include "hullopt/nurbs/frame.hpp"
+#include "hullopt/nurbs/project.hpp"
 #include "surface_grid.hpp"
 
 using namespace hullopt;
@@ -57,6 +59,65 @@ TEST_P(SharedHulls, EveryStationChainsAndTheCoarseGridIsBuilt) {
       "%s coarse: gate %s, %zu non-positive cells, min Jacobian %.3f, max wall angle %.1f\n",
       GetParam().file, g.report.passed ? "passed" : "FAILED", g.report.negative_cells,
       g.report.min_jacobian, g.report.max_wall_angle_deg);
+}
+
+// KVLCC2's stern cap (the frontal grid seen on the stern bulb top and aperture, under a deep,
+// narrow skeg section) lifts into quads with reflex corners; the cap untangling removes them,
+// the points stay on the NURBS, and the wall layer of the volume grid has no non-positive cell
+// (198 before, docs/grid.md). The rest of the volume grid is not yet asserted.
+TEST(SharedHullKvlcc2, SternCapUntangledAndWallLayerValid) {
+  const auto path =
+      std::filesystem::path(HULLOPT_SHARED_DIR) / "reference/hulls/kvlcc2/ship_kvlcc2.igs";
+  if (!std::filesystem::exists(path))
+    GTEST_SKIP() << path << " not found: the shared reference hulls are not checked out";
+  auto model = iges::read_iges(path);
+  nurbs::FrameOptions f;
+  f.draft = 0.3586;
+  nurbs::FrameReport fr;
+  const auto hull = nurbs::to_ship_frame(std::move(model.patches), f, fr);
+  const auto counts = grid::cell_counts(grid::GridLevel::Coarse);
+  const int ni = counts.i + 1, nh = counts.j / 2 + 1;
+  const grid::detail::HullProjector projector(hull);
+  const auto raw =
+      grid::detail::make_surface_grid(hull, projector, ni, nh, std::nullopt, 12, false);
+  const auto sg = grid::detail::make_surface_grid(hull, projector, ni, nh, std::nullopt);
+  EXPECT_GT(grid::detail::tangled_cap_quads(raw).reflex, 0) << "the defect is no longer there";
+  const auto t = grid::detail::tangled_cap_quads(sg);
+  EXPECT_EQ(t.reflex, 0);
+  EXPECT_EQ(t.poor, 0);
+  // The points the untangling moved (cap interior rows; the middle stations follow the caps'
+  // end spacing and move too) are on the NURBS by the kernel's own projection (not the grid's
+  // projector) and off the centreplane.
+  const double L = hull.lpp;
+  int moved = 0;
+  for (int i = 1; i + 1 < ni; ++i) {
+    if (i >= sg.bow_cap && i <= ni - 1 - sg.stern_cap) continue;
+    for (int h = 1; h + 1 < nh; ++h) {
+      if ((sg.at(i, h) - raw.at(i, h)).norm() == 0.0) continue;
+      ++moved;
+      double d = std::numeric_limits<double>::infinity();
+      for (const auto& patch : hull.patches)
+        d = std::min(d, nurbs::project(patch.surface, sg.at(i, h)).distance);
+      EXPECT_LT(d, 1e-6 * L) << "station " << i << " girth point " << h;
+      EXPECT_GT(sg.at(i, h).y(), 0.0) << "station " << i << " girth point " << h;
+    }
+  }
+  EXPECT_GT(moved, 0);
+  grid::GridSettings st;
+  st.cells = counts;
+  const auto g = grid::build_hull_grid_unchecked(hull, st);
+  grid::StructuredGrid wall = g.grid;  // the wall layer: k = 0 and k = 1 only
+  wall.nk = 2;
+  wall.points.resize(static_cast<std::size_t>(wall.ni) * wall.nj * 2);
+  for (int s = 0; s < 6; ++s) wall.fill_tags(static_cast<grid::Side>(s), grid::Boundary::Interior);
+  const auto r = grid::assess_quality(wall);
+  EXPECT_EQ(r.negative_cells, 0u);
+  EXPECT_GT(r.min_jacobian, 0.0);
+  std::printf(
+      "KVLCC2 coarse: reflex cap quads %d -> %d; wall layer min Jacobian %.3f; whole grid "
+      "%zu non-positive cells, min Jacobian %.3f, max wall angle %.1f deg\n",
+      grid::detail::tangled_cap_quads(raw).reflex, t.reflex, r.min_jacobian,
+      g.report.negative_cells, g.report.min_jacobian, g.report.max_wall_angle_deg);
 }
 
 INSTANTIATE_TEST_SUITE_P(KvlccAndKcs, SharedHulls,

@@ -400,6 +400,26 @@ TEST_P(Parents, MediumSurfaceGridStaysOnTheNurbsAndOffTheProfileEdge) {
     for (int h = 0; h + 1 < sg.nh; ++h) EXPECT_LT(frontal_area(i, h), 0.0) << i << " " << h;
 }
 
+TEST_P(Parents, CapUntanglingLeavesTheirSurfaceGridsAsTheyAre) {
+  // The 3D untangling of cap quads starts only at a reflex corner (KVLCC2's stern bulb): the
+  // parents' caps have none at any level, so their surface grids are the same point for point
+  // with and without it.
+  const auto& hull = parent(GetParam());
+  const grid::detail::HullProjector projector(hull);
+  for (const auto level :
+       {grid::GridLevel::Coarse, grid::GridLevel::Medium, grid::GridLevel::Fine}) {
+    const auto c = grid::cell_counts(level);
+    const int ni = c.i + 1, nh = c.j / 2 + 1;
+    const auto raw =
+        grid::detail::make_surface_grid(hull, projector, ni, nh, std::nullopt, 12, false);
+    EXPECT_EQ(grid::detail::tangled_cap_quads(raw).reflex, 0) << "level " << c.i;
+    const auto sg = grid::detail::make_surface_grid(hull, projector, ni, nh, std::nullopt);
+    ASSERT_EQ(sg.points.size(), raw.points.size());
+    for (std::size_t n = 0; n < sg.points.size(); ++n)
+      ASSERT_EQ(sg.points[n], raw.points[n]) << "level " << c.i << " point " << n;
+  }
+}
+
 INSTANTIATE_TEST_SUITE_P(VAndU, Parents, ::testing::Values(0.0, 1.0));
 
 TEST(Robustness, BlendsBetweenTheParentsPassTheGate) {
