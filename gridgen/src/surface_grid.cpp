@@ -793,11 +793,21 @@ SurfaceGrid make_surface_grid(const nurbs::HullSurface& hull, const HullProjecto
   // closest point jumps across the aperture). Keel and waterline rows stay.
   auto untangle = [&] {
     std::vector<char> mark(g.points.size(), 0);
-    for (int sweep = 0; sweep < kUntangleSweeps; ++sweep) {
+    const auto points0 = g.points, normals0 = g.normals;
+    const auto hits0 = hits;
+    const auto front0 = front;
+    for (int sweep = 0; sweep <= kUntangleSweeps; ++sweep) {
       std::fill(mark.begin(), mark.end(), 0);
       const CapTangle t = tangled_cap_quads(g, &mark);
-      // Started only by a reflex corner; then on until no corner is poor.
+      // Started only by a reflex corner; then on until no corner is poor. Kept only when no
+      // corner is left reflex (KCS's bow cap and KVLCC2's at medium size are not cured this
+      // way and stay as they were).
       if ((sweep == 0 && t.reflex == 0) || t.poor == 0) return;
+      if (sweep == kUntangleSweeps) {
+        if (t.reflex == 0) return;
+        g.points = points0, g.normals = normals0, hits = hits0, front = front0;
+        return;
+      }
       for (int pass = 0; pass < 2; ++pass) {
         const auto [i0, i1] = cap_rows(pass);
         for (int i = i0; i <= i1; ++i)

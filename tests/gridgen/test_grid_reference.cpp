@@ -54,7 +54,7 @@ TEST_P(SharedHulls, EveryStationChainsAndTheCoarseGridIsBuilt) {
   st.cells = counts;
   grid::HullGrid g;
   ASSERT_NO_THROW(g = grid::build_hull_grid_unchecked(hull, st));
-  // Not asserted (docs/grid.md, "Known failures"): the stern cap's wall cells still fail the gate.
+  // Not asserted (docs/grid.md, "Known failures"): both grids still fail the gate.
   std::printf(
       "%s coarse: gate %s, %zu non-positive cells, min Jacobian %.3f, max wall angle %.1f\n",
       GetParam().file, g.report.passed ? "passed" : "FAILED", g.report.negative_cells,
