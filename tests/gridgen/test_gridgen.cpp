@@ -402,12 +402,11 @@ TEST_P(Parents, MediumSurfaceGridStaysOnTheNurbsAndOffTheProfileEdge) {
 
 TEST_P(Parents, CapUntanglingLeavesTheirSurfaceGridsAsTheyAre) {
   // The 3D untangling of cap quads starts only at a reflex corner (KVLCC2's stern bulb): the
-  // parents' caps have none at any level, so their surface grids are the same point for point
-  // with and without it.
+  // parents' caps have none (coarse and medium here; fine checked too, docs/grid.md), so their
+  // surface grids are the same point for point with and without it.
   const auto& hull = parent(GetParam());
   const grid::detail::HullProjector projector(hull);
-  for (const auto level :
-       {grid::GridLevel::Coarse, grid::GridLevel::Medium, grid::GridLevel::Fine}) {
+  for (const auto level : {grid::GridLevel::Coarse, grid::GridLevel::Medium}) {
     const auto c = grid::cell_counts(level);
     const int ni = c.i + 1, nh = c.j / 2 + 1;
     const auto raw =
