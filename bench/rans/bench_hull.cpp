@@ -1,7 +1,7 @@
 // A hull grid from `hullopt grid` (.vts with boundary tags): residual and force history every 50
 // iterations, wall time, the final C_T, C_F, C_P, 1 + k (on ITTC-57). Usage:
 // bench_rans_hull GRID.vts [RN] [sst|bl|laminar] [MAX_ITERATIONS] [RESIDUAL_DROP] [THREADS]
-//                 [ALPHA_P] [FREEZE] [MOMENTUM_SWEEPS]
+//                 [ALPHA_P] [FREEZE] [MOMENTUM_SWEEPS] [IMPLICIT_SYMMETRY]
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -17,7 +17,7 @@ int main(int argc, char** argv) {
   if (argc < 2) {
     std::fprintf(stderr,
                  "usage: bench_rans_hull GRID.vts [RN] [sst|bl|laminar] [MAX_IT] [DROP] "
-                 "[THREADS] [ALPHA_P] [FREEZE] [SWEEPS]\n");
+                 "[THREADS] [ALPHA_P] [FREEZE] [SWEEPS] [IMPL_SYM]\n");
     return 2;
   }
   const auto grid = hr::read_grid_vts(argv[1]);
@@ -33,6 +33,7 @@ int main(int argc, char** argv) {
   if (argc > 7) s.pressure_relaxation = std::atof(argv[7]);
   if (argc > 8) s.eddy_viscosity_freeze = std::atoi(argv[8]);
   if (argc > 9) s.momentum_sweeps = std::atoi(argv[9]);
+  if (argc > 10) s.implicit_symmetry = std::atoi(argv[10]) != 0;
   const auto t0 = std::chrono::steady_clock::now();
   hr::Solver solver(grid, s);
   const double setup = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

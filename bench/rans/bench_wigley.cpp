@@ -48,6 +48,7 @@ int main(int argc, char** argv) {
   if (argc > 15) s.bl_peak_drop = std::atof(argv[15]);
   if (argc > 16) s.eddy_viscosity_relaxation = s.bl_relaxation = std::atof(argv[16]);
   if (argc > 17) s.eddy_viscosity_freeze = std::atoi(argv[17]);
+  if (argc > 18) s.implicit_symmetry = std::atoi(argv[18]) != 0;
   const auto g = hr::test::wigley(ws);
   hr::Solver solver(g, s);
   const auto t0 = std::chrono::steady_clock::now();

@@ -66,7 +66,7 @@ struct Solver::Impl {
   std::vector<double> mu;  // 1/Rn + nu_t
   std::vector<Vec3> body;
   // Per-iteration scratch, kept between iterations (no reallocation).
-  std::array<std::vector<double>, 3> mom_rhs, mom_res;
+  std::array<std::vector<double>, 3> mom_rhs, mom_res, ap_mom;  // ap_mom: diagonal per component
   std::vector<double> sweep_x, pc_work, mres_work, prhs_work, absm_work;
   std::array<std::vector<double>, 3> face_diff;  // interior faces: mu_f |S|^2 / (S·d)
   std::array<std::vector<Vec3>, 3> face_src;     // interior faces: explicit terms, lower cell
@@ -225,6 +225,7 @@ struct Solver::Impl {
       const auto ijk = m.ijk(c);
       double ap = 0.0, anb_sum = 0.0, net_out = 0.0;
       Vec3 b = Vec3::Zero();
+      Vec3 sym_tangential = Vec3::Zero();
       faces_of(c, ijk, [&](std::size_t d, int hi, std::size_t f, std::size_t, double sign) {
         const FaceSet& F = m.faces[d];
         const FaceKind kind = F.kind[f];
@@ -250,8 +251,14 @@ struct Solver::Impl {
             break;
           case FaceKind::Symmetry: {
             const Vec3 n = So.normalized();
-            ap += mu[c] * Db;
-            b += mu[c] * Db * (U[c] - U[c].dot(n) * n);
+            const double a = mu[c] * Db;
+            ap += a;
+            b += a * (U[c] - U[c].dot(n) * n);
+            // Per component, a (1 - n_q^2) u_q stands on both sides (the tangential part, zero
+            // gradient): implicit_symmetry takes it off both (below), so that it is not a lagged
+            // Dirichlet value.
+            if (s.implicit_symmetry)
+              for (Eigen::Index q = 0; q < 3; ++q) sym_tangential[q] += a * (1.0 - n[q] * n[q]);
             break;
           }
           case FaceKind::Inflow: {
@@ -282,14 +289,20 @@ struct Solver::Impl {
       b -= m.vol[c] * gradp[c];
       if (!body.empty()) b += m.vol[c] * body[c];
       const double apr = ap / alpha;
-      b += (apr - ap) * U[c];
-      A.ap[c] = apr;
-      for (int q = 0; q < 3; ++q) rhs[static_cast<std::size_t>(q)][c] = b[q];
-      // |b - A u| of the current velocity for the residual history, here while the row is in
-      // cache instead of a separate pass (the same sum, in the same order, as detail::residual).
+      // The momentum diagonal per component (equal unless implicit_symmetry): without the symmetry
+      // faces' tangential part, which as a lagged value holds a line next to a symmetry plane
+      // (the wake sheet, where the wall spacing and a large nu_t make it the strongest coupling)
+      // at its old velocity. The fixed point is the same; D keeps the shared a_P.
       for (std::size_t q = 0; q < 3; ++q) {
         const auto iq = static_cast<Eigen::Index>(q);
-        double v = b[iq] - apr * U[c][iq];
+        const double apq = ap - sym_tangential[iq];
+        const double aprq = apq / alpha;
+        const double bq = b[iq] - sym_tangential[iq] * U[c][iq] + (aprq - apq) * U[c][iq];
+        ap_mom[q][c] = aprq;
+        rhs[q][c] = bq;
+        // |b - A u| of the current velocity for the residual history, here while the row is in
+        // cache instead of a separate pass (the same sum, in the same order, as detail::residual).
+        double v = bq - aprq * U[c][iq];
         for (std::size_t e = 0; e < 3; ++e) {
           const std::size_t st = m.cells.stride(static_cast<int>(e));
           if (ijk[e] > 0) v += A.lo[e][c] * U[c - st][iq];
@@ -582,18 +595,21 @@ struct Solver::Impl {
     for (std::size_t q = 0; q < 3; ++q) {
       rhs[q].resize(nc);
       mom_res[q].resize(nc);
+      ap_mom[q].resize(nc);
     }
     assemble_momentum(rhs);
     std::array<double, 3> mom{};
     std::vector<double>& x = sweep_x;
     x.resize(nc);
     for (std::size_t q = 0; q < 3; ++q) {
+      std::swap(A.ap, ap_mom[q]);  // this component's diagonal (see assemble_momentum)
       for (std::size_t c = 0; c < nc; ++c) x[c] = U[c][static_cast<Eigen::Index>(q)];
       mom[q] = detail::sum(mom_res[q], nt);
       for (int sw = 0; sw < s.momentum_sweeps; ++sw) {
         detail::line_sweep(A, line_dir, rhs[q], x, false, nt);
         detail::line_sweep(A, line_dir, rhs[q], x, true, nt);
       }
+      std::swap(A.ap, ap_mom[q]);
       for (std::size_t c = 0; c < nc; ++c) U[c][static_cast<Eigen::Index>(q)] = x[c];
     }
     face_fluxes();

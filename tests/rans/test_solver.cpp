@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
 
@@ -105,6 +106,38 @@ TEST(RansSolver, RestartEqualsContinuousRun) {
   const auto ua = a.cell_velocities(), uc = c.cell_velocities();
   for (std::size_t i = 0; i < ua.size(); ++i) ASSERT_EQ(ua[i], uc[i]) << "cell " << i;
   EXPECT_EQ(a.forces().ct, c.forces().ct);
+}
+
+TEST(RansSolver, ImplicitSymmetryReachesTheSameSolution) {
+  // implicit_symmetry changes only how the symmetry faces' tangential term is iterated, not the
+  // discrete equations: both runs converged tightly must agree to the convergence level. The
+  // plate grid has symmetry faces on both sides (j) and ahead of the plate (k = 0).
+  hr::test::PlateSpec ps;
+  ps.n_up = 6;
+  ps.n_plate = 30;
+  ps.n_normal = 20;
+  const auto g = hr::test::flat_plate(ps);
+  std::array<hr::RunReport, 2> rep;
+  std::array<hr::Forces, 2> f;
+  std::array<std::vector<Eigen::Vector3d>, 2> u;
+  for (int k = 0; k < 2; ++k) {
+    hr::Settings s = laminar(1e5);
+    s.residual_drop = 1e-8;
+    s.implicit_symmetry = k == 1;
+    hr::Solver solver(g, s);
+    rep[static_cast<std::size_t>(k)] = solver.run(4000);
+    f[static_cast<std::size_t>(k)] = solver.forces();
+    const auto v = solver.cell_velocities();
+    u[static_cast<std::size_t>(k)].assign(v.begin(), v.end());
+  }
+  std::printf("lagged: %d iterations, C_F %.10e; implicit: %d iterations, C_F %.10e\n",
+              rep[0].iterations, f[0].cf, rep[1].iterations, f[1].cf);
+  EXPECT_TRUE(rep[0].converged);
+  EXPECT_TRUE(rep[1].converged);
+  EXPECT_NEAR(f[1].cf, f[0].cf, 1e-6 * f[0].cf);
+  double du = 0.0;
+  for (std::size_t c = 0; c < u[0].size(); ++c) du = std::max(du, (u[1][c] - u[0][c]).norm());
+  EXPECT_LT(du, 1e-5);
 }
 
 TEST(RansSolver, SameThreadCountGivesIdenticalResults) {

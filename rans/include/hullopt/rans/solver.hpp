@@ -61,7 +61,13 @@ struct Settings {
   double pressure_relaxation = 1.0;  ///< SIMPLEC: 1; SIMPLE: about 1 - velocity_relaxation
   bool bounded_convection = true;    ///< clip the linear-upwind face value between the two cells
   double convection_blend = 1.0;     ///< 0 = first-order upwind … 1 = (bounded) linear upwind
-  int momentum_sweeps = 2;           ///< symmetric line Gauss-Seidel sweeps per momentum solve
+  /// Symmetry faces' tangential momentum term implicit per component instead of a lagged value:
+  /// the same discrete equations at convergence, but lines next to a symmetry plane with a strong
+  /// normal coupling (the Wigley wake sheet) no longer converge at ~3 % per 100 iterations.
+  /// Off by default: with Baldwin-Lomax its other iteration path ends in a C_F 4e-4 different
+  /// (docs/rans.md, "Symmetry faces implicit").
+  bool implicit_symmetry = false;
+  int momentum_sweeps = 2;  ///< symmetric line Gauss-Seidel sweeps per momentum solve
   double pressure_tolerance =
       0.05;  ///< relative residual drop of the pressure correction per iteration
   int pressure_max_iterations = 30;
