@@ -3,7 +3,9 @@
 #include <gtest/gtest.h>
 #include "parents.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <vector>
 
 #include "hullopt/nurbs/evaluate.hpp"
 #include "hullopt/nurbs/fairness.hpp"
@@ -114,9 +116,13 @@ TEST(Generate, FairWaterlinesAndSections) {
           EXPECT_LE(curvature_sign_changes(pl.points, 2, 0.01, 0.005 * L), 2)
               << "waterline z/T " << zf << " stern " << stern;
     }
-    // Stations up to x/Lpp 0.85: aft of it (heel, boss, counter) the stepped stern profile makes
-    // the sections wavy (8 inflections at 0.92); that region is a known open defect (issue 2 note).
-    for (double xf : {0.05, 0.15, 0.3, 0.7, 0.85}) {
+    // Stations: at most 4 (the bulb and boss sections are designed with a bulge and a neck), from
+    // the bow to the counter: 0.05-0.85, then every 0.005 Lpp aft of 0.88 through heel, boss and
+    // counter. Measured on the default 33 girth poles: 2 at 0.88-0.93, 4 at 0.935-0.945 (V) or
+    // 0.94-0.945 (U, middle), 3 at 0.95, 4 at 0.96 (the boss neck), 0-2 aft of it.
+    std::vector<double> stations = {0.05, 0.15, 0.3, 0.7, 0.85};
+    for (int k = 0; k <= 23; ++k) stations.push_back(0.88 + 0.005 * k);
+    for (double xf : stations) {
       for (const Patch& p : h.patches)
         for (const auto& pl : plane_section(p, {{xf * L, 0, 0}, {1, 0, 0}}, 16)) {
           std::vector<Point3> under;
@@ -129,26 +135,25 @@ TEST(Generate, FairWaterlinesAndSections) {
   }
 }
 
-// The waviness of the default parents' stern stations (issue 2: V 8 inflections at x/Lpp 0.94, U 6)
-// is the girthwise least-squares fit, not the analytic form: 18 poles around the girth cannot
-// follow the heel/boss/counter sections and ring; along the length (60 poles) nothing changes,
-// girthwise 33 poles (30 spans, still nested in the refit layout's 60) bring every station aft of
-// x/Lpp 0.88 to at most 4, as the designed bulb and boss sections forward of it.
-TEST(Generate, FinerGirthNetMakesTheSternStationsFair) {
+// Why the default net has 33 girth poles (issue 2): with 18 the stern stations ring (V 8
+// inflections at x/Lpp 0.94, U 6) -- the girthwise least-squares fit cannot follow the
+// heel/boss/counter sections; 60 instead of 30 poles along the length change nothing. 33 poles
+// (30 spans, nested in the refit layout's 60) are the fair default tested above.
+TEST(Generate, CoarseGirthNetRingsAtTheStern) {
   for (double stern : {0.0, 1.0}) {
     TankerParameters p;
     p.stern = stern;
-    p.poles_v = 33;
+    p.poles_v = 18;
     const HullSurface h = generate_tanker(p);
-    for (double xf : {0.88, 0.9, 0.92, 0.94, 0.95, 0.96, 0.97, 0.98})
-      for (const Patch& patch : h.patches)
-        for (const auto& pl : plane_section(patch, {{xf * h.lpp, 0, 0}, {1, 0, 0}}, 16)) {
-          std::vector<Point3> under;
-          for (const Point3& q : pl.points)
-            if (q.z() < 0) under.push_back(q);
-          EXPECT_LE(curvature_sign_changes(under, 0, 0.01, 0.01 * h.draft), 4)
-              << "station x/L " << xf << " stern " << stern;
-        }
+    int worst = 0;
+    for (const Patch& patch : h.patches)
+      for (const auto& pl : plane_section(patch, {{0.94 * h.lpp, 0, 0}, {1, 0, 0}}, 16)) {
+        std::vector<Point3> under;
+        for (const Point3& q : pl.points)
+          if (q.z() < 0) under.push_back(q);
+        worst = std::max(worst, curvature_sign_changes(under, 0, 0.01, 0.01 * h.draft));
+      }
+    EXPECT_GT(worst, 4) << "stern " << stern;
   }
 }
 

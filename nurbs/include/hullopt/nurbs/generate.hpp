@@ -23,7 +23,7 @@ struct TankerParameters {
   double boss_end = 0.972;        // x/Lpp where the stern bulb (propeller boss) ends
   double freeboard = 0.30;        // how far the patches reach above the waterline, z/T
   int poles_u = 30;               // per patch, along the length
-  int poles_v = 18;               // girthwise
+  int poles_v = 33;               // girthwise (18 made the stern stations aft of 0.9 ring)
 };
 
 // The two patches (fore body, after body) in the ship frame, waterline at z = 0, FP at x = 0.
