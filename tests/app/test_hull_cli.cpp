@@ -56,12 +56,19 @@ TEST(HullCli, InfoJsonHasTheDocumentedKeys) {
               1e-12);
 }
 
+// Also: the committed parents are what the generator makes now (regenerate them when it changes).
 TEST(HullCli, GenerateThenReadBackGivesTheSameHydrostatics) {
-  const fs::path file = temp("u.igs");
-  ASSERT_EQ(run("hull generate --stern U -o " + file.string()).code, 0);
-  const auto a = nlohmann::json::parse(run("hull info " + file.string() + " --json").out);
-  const auto b = nlohmann::json::parse(run("hull info " + example("tanker_u.igs") + " --json").out);
-  EXPECT_NEAR(a["volume"].get<double>(), b["volume"].get<double>(), 1e-9);
+  for (const char* stern : {"V", "U"}) {
+    SCOPED_TRACE(stern);
+    const std::string lower = stern[0] == 'V' ? "v" : "u";
+    const fs::path file = temp(lower + ".igs");
+    ASSERT_EQ(run(std::string("hull generate --stern ") + stern + " -o " + file.string()).code, 0);
+    const auto a = nlohmann::json::parse(run("hull info " + file.string() + " --json").out);
+    const auto b = nlohmann::json::parse(
+        run("hull info " + example(("tanker_" + lower + ".igs").c_str()) + " --json").out);
+    for (const char* key : {"volume", "wetted_surface", "lcb", "cp_aft"})
+      EXPECT_NEAR(a[key].get<double>(), b[key].get<double>(), 1e-9) << key;
+  }
 }
 
 // Two hulls exported with an Lpp that has no short decimal form read back with bit-equal Lpp, so
@@ -73,7 +80,8 @@ TEST(HullCli, ExportedLppRoundTripsExactlySoExportsBlend) {
   ASSERT_EQ(run("hull generate --stern U --lpp " + lpp + " -o " + u.string()).code, 0);
   const auto info = nlohmann::json::parse(run("hull info " + v.string() + " --json").out);
   EXPECT_EQ(info["lpp"].get<double>(), std::stod(lpp));
-  const auto m = run("hull modify " + v.string() + " " + u.string() + " --T 0.5 -o " + mid.string());
+  const auto m =
+      run("hull modify " + v.string() + " " + u.string() + " --T 0.5 -o " + mid.string());
   EXPECT_EQ(m.code, 0) << m.all();
 }
 
