@@ -265,14 +265,17 @@ std::vector<SectionPolyline> plane_section(const Patch& patch, const Plane& plan
     Point3 origin, n;
     [[nodiscard]] double value(const Point3& p) const { return (p - origin).dot(n); }
     [[nodiscard]] Point3 gradient(const Point3& /*p*/) const { return n; }
-    // Convex-hull property: a span whose pole box lies on one side cannot cross the plane.
+    // Convex-hull property: a span whose pole box lies on one side cannot cross the plane. The
+    // margin keeps spans whose edge lies in the plane to round-off: the node test counts those
+    // points as on it, and a plane one ulp past a patch edge at midship must still find it.
     [[nodiscard]] bool may_cross(const Point3& lo, const Point3& hi) const {
       double a = 0.0, b = 0.0;
       for (int k = 0; k < 3; ++k) {
         a += std::min(n[k] * (lo[k] - origin[k]), n[k] * (hi[k] - origin[k]));
         b += std::max(n[k] * (lo[k] - origin[k]), n[k] * (hi[k] - origin[k]));
       }
-      return a <= 0.0 && b >= 0.0;
+      const double margin = 1e-9 * (1.0 + (hi - lo).norm() + origin.norm());
+      return a <= margin && b >= -margin;
     }
   };
   return level_section_impl(patch, PlaneLevel{plane.origin, plane.normal.normalized()}, resolution,

@@ -103,6 +103,22 @@ TEST(Generate, VAndUHaveEqualSectionalAreas) {
   }
 }
 
+// In the parallel middle body every section is the midship section, whatever the sampling, also
+// on the knot lines and patch edges there (x = Lpp/2 is one).
+TEST(Generate, ParallelMiddleBodySectionsAreTheMidshipSection) {
+  for (double stern : {0.0, 1.0}) {
+    const HullSurface h = parent(stern);
+    const Hydrostatics hs = hydrostatics(h);
+    for (int resolution : {4, 8, 12, 16})
+      for (double xi :
+           {0.4, 0.45, 0.49, 0.499999, 0.5, -0.04 + 1.08 * 60 / 120, 0.500001, 0.51, 0.55, 0.6}) {
+        const double a = sectional_area(h, xi * h.lpp, resolution);
+        EXPECT_NEAR(a / hs.midship_area, 1.0, 1e-5)
+            << "stern " << stern << " resolution " << resolution << " x/Lpp " << xi;
+      }
+  }
+}
+
 TEST(Generate, FairWaterlinesAndSections) {
   for (double stern : {0.0, 0.5, 1.0}) {
     const HullSurface h = parent(stern);
