@@ -4,6 +4,7 @@
 #include <limits>
 #include <tuple>
 
+#include "bracket_root.hpp"
 #include "hullopt/nurbs/evaluate.hpp"
 #include "hullopt/nurbs/hull.hpp"
 #include "hullopt/nurbs/intersect.hpp"
@@ -180,24 +181,8 @@ bool integrate_waterline_cut(const Domain& dom, double u0, double u1, double v0,
       lines.push_back({i0, i1});
       continue;
     }
-    double a = i0, b = i1, fa = za, fb = zb, root = 0.5 * (a + b);
-    int side = 0;
-    for (int it = 0; it < 60; ++it) {
-      root = (a * fb - b * fa) / (fb - fa);
-      const double fr = at(t, root).z();
-      if (std::abs(fr) < 1e-15 || b - a < 1e-15 * (i1 - i0)) break;
-      if ((fr > 0) == (fb > 0)) {
-        b = root;
-        fb = fr;
-        if (side == -1) fa *= 0.5;
-        side = -1;
-      } else {
-        a = root;
-        fa = fr;
-        if (side == 1) fb *= 0.5;
-        side = 1;
-      }
-    }
+    const double root = detail::bracket_root([&](double i) { return at(t, i).z(); }, i0, i1, za, zb,
+                                             1e-15 * (i1 - i0));
     lines.push_back(za <= 0 ? Line{i0, root} : Line{root, i1});
   }
   for (size_t k = 0; k < g.nodes.size(); ++k) {
@@ -240,27 +225,10 @@ int line_cuts(const Domain& dom, double u0, double u1, const At& at, double (&cu
     const double plane = which == 0 ? dom.x_split : which == 1 ? dom.x_from : dom.x_to;
     if (which < 3 && !std::isfinite(plane)) continue;
     for (int k = 0; k < 2 && n < 7; ++k) {
-      double a = t[k], b = t[k + 1], fa = level(which, p[k]), fb = level(which, p[k + 1]);
+      const double fa = level(which, p[k]), fb = level(which, p[k + 1]);
       if ((fa > 0) == (fb > 0) || fa == 0.0 || fb == 0.0) continue;
-      double root = 0.5 * (a + b);
-      int side = 0;
-      for (int it = 0; it < 60; ++it) {
-        root = (a * fb - b * fa) / (fb - fa);
-        const double fr = level(which, at(root));
-        if (std::abs(fr) < 1e-15 || std::abs(b - a) < 1e-14 * std::abs(u1 - u0)) break;
-        if ((fr > 0) == (fb > 0)) {
-          b = root;
-          fb = fr;
-          if (side == -1) fa *= 0.5;
-          side = -1;
-        } else {
-          a = root;
-          fa = fr;
-          if (side == 1) fb *= 0.5;
-          side = 1;
-        }
-      }
-      cuts[n++] = root;
+      cuts[n++] = detail::bracket_root([&](double u) { return level(which, at(u)); }, t[k],
+                                       t[k + 1], fa, fb, 1e-14 * std::abs(u1 - u0));
     }
   }
   cuts[n++] = u1;

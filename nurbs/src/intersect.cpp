@@ -6,6 +6,7 @@
 #include <map>
 #include <utility>
 
+#include "bracket_root.hpp"
 #include "hullopt/nurbs/evaluate.hpp"
 
 namespace hullopt::nurbs {
@@ -94,29 +95,13 @@ std::vector<SectionPolyline> level_section_impl(const Patch& patch, const Level&
   const auto crossing_on = [&](size_t i, size_t j, int dir) -> int {
     const auto key = std::make_tuple(i, j, dir);
     if (auto it = edge_id.find(key); it != edge_id.end()) return it->second;
-    double a = 0.0, b = 1.0;
     const double u0 = us[i], v0 = vs[j];
     const double u1 = dir == 0 ? us[i + 1] : u0, v1 = dir == 0 ? v0 : vs[j + 1];
-    double fa = node(i, j), fb = dir == 0 ? node(i + 1, j) : node(i, j + 1);
-    // Illinois-modified regula falsi along the edge: exact points on the plane.
-    int side = 0;
-    double t = 0.5;
-    for (int iter = 0; iter < 60; ++iter) {
-      t = (a * fb - b * fa) / (fb - fa);
-      const double ft = dist(u0 + (u1 - u0) * t, v0 + (v1 - v0) * t);
-      if (std::abs(ft) < 1e-15 || b - a < 1e-15) break;
-      if ((ft > 0) == (fb > 0)) {
-        b = t;
-        fb = ft;
-        if (side == -1) fa *= 0.5;
-        side = -1;
-      } else {
-        a = t;
-        fa = ft;
-        if (side == 1) fb *= 0.5;
-        side = 1;
-      }
-    }
+    const double fa = node(i, j), fb = dir == 0 ? node(i + 1, j) : node(i, j + 1);
+    // Exact points on the plane along the edge.
+    const double t =
+        detail::bracket_root([&](double w) { return dist(u0 + (u1 - u0) * w, v0 + (v1 - v0) * w); },
+                             0.0, 1.0, fa, fb, 1e-15);
     const double u = u0 + (u1 - u0) * t, v = v0 + (v1 - v0) * t;
     const auto d = derivatives(s, u, v, 1);
     const Point3 nn = d.su.cross(d.sv);

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <utility>
 
 #include "hullopt/nurbs/blend.hpp"
 #include "hullopt/nurbs/evaluate.hpp"
@@ -57,6 +58,18 @@ double profile_start(const HullSurface& hull, HalfBody half, double lp) {
   return 1.0;
 }
 
+// The ξ range of the poles of cell (i, j) (its first pole indices): the cell lies within it.
+std::pair<double, double> cell_xi_range(const Surface& s, HalfBody half, double mid, int i, int j) {
+  double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+  for (int a = 0; a <= s.degree_u; ++a)
+    for (int b = 0; b <= s.degree_v; ++b) {
+      const double xi = xi_of(half, mid, s.pole(i + a, j + b).x());
+      lo = std::min(lo, xi);
+      hi = std::max(hi, xi);
+    }
+  return {lo, hi};
+}
+
 // Largest ξ_e that leaves the hull at ξ >= xi_fixed (here the perpendicular's section) exactly
 // as it is: a knot-span cell can reach ξ >= xi_fixed only if one of its poles
 // does (convex hull), and poles at ξ >= ξ_e do not move, so every pole of such a cell must lie
@@ -68,13 +81,7 @@ double fixed_region_limit(const HullSurface& hull, HalfBody half, double xi_fixe
     const Surface& s = patch.surface;
     for (int i = 0; i + s.degree_u < s.count_u; ++i)
       for (int j = 0; j + s.degree_v < s.count_v; ++j) {
-        double lo = std::numeric_limits<double>::infinity(), hi = -lo;
-        for (int a = 0; a <= s.degree_u; ++a)
-          for (int b = 0; b <= s.degree_v; ++b) {
-            const double xi = xi_of(half, mid, s.pole(i + a, j + b).x());
-            lo = std::min(lo, xi);
-            hi = std::max(hi, xi);
-          }
+        const auto [lo, hi] = cell_xi_range(s, half, mid, i, j);
         if (hi >= xi_fixed) limit = std::min(limit, lo);
       }
   }
@@ -93,13 +100,7 @@ double midship_fixed_limit(const HullSurface& hull, HalfBody half) {
     const Surface& s = patch.surface;
     for (int i = 0; i + s.degree_u < s.count_u; ++i)
       for (int j = 0; j + s.degree_v < s.count_v; ++j) {
-        double lo = std::numeric_limits<double>::infinity(), hi = -lo;
-        for (int a = 0; a <= s.degree_u; ++a)
-          for (int b = 0; b <= s.degree_v; ++b) {
-            const double xi = xi_of(half, mid, s.pole(i + a, j + b).x());
-            lo = std::min(lo, xi);
-            hi = std::max(hi, xi);
-          }
+        const auto [lo, hi] = cell_xi_range(s, half, mid, i, j);
         if (lo < -eps && hi > eps) limit = std::max(limit, hi);
       }
   }
