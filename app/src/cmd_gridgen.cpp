@@ -38,8 +38,11 @@ grid::PropellerDisk parse_prop(const std::string& text) {
 void print_report(const grid::QualityReport& r) {
   std::printf("cells %zu   min scaled Jacobian %.4f   min volume %.3g m3   polar cells %zu\n",
               r.cells, r.min_jacobian, r.min_volume, r.polar_cells);
-  std::printf("wall-normal angle max %.2f deg, mean %.3f deg   first-cell height %.4g m\n",
-              r.max_wall_angle_deg, r.mean_wall_angle_deg, r.first_cell_height);
+  std::printf(
+      "wall-normal angle max %.2f deg, mean %.3f deg (waterline rows against the normal in z = 0; "
+      "raw max %.2f deg, mean %.3f deg)   first-cell height %.4g m\n",
+      r.max_wall_angle_deg, r.mean_wall_angle_deg, r.max_wall_angle_raw_deg,
+      r.mean_wall_angle_raw_deg, r.first_cell_height);
   std::printf("max expansion ratio %.3f (%s)\n", r.max_expansion_ratio, r.max_expansion_at.c_str());
   std::printf(
       "finite volume: %zu faces with a non-positive pyramid (min pyramid/cell volume %.3g); "

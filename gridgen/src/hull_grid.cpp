@@ -11,6 +11,7 @@
 #include <fmt/format.h>
 
 #include "surface_grid.hpp"
+#include "volume_repair.hpp"
 
 namespace hullopt::grid {
 
@@ -486,6 +487,18 @@ HullGrid build_once(const nurbs::HullSurface& hull, const GridSettings& st, int 
   HullGrid out;
   out.grid = assemble(X);
   out.report = assess_quality(out.grid, st.limits);
+  // Failing cells off the wall (marched lines that nearly follow each other, e.g. behind a
+  // propeller aperture): untangled locally; kept only when fewer cells fail.
+  if (out.report.negative_cells > 0 || out.report.negative_pyramids > 0) {
+    StructuredGrid g = out.grid;
+    detail::untangle_off_wall(g, nh, st.limits);
+    QualityReport r = assess_quality(g, st.limits);
+    if (r.negative_cells + r.negative_pyramids <
+        out.report.negative_cells + out.report.negative_pyramids) {
+      out.grid = std::move(g);
+      out.report = r;
+    }
+  }
   if (!out.report.passed) {  // smoothing must never cost validity: fall back to the algebraic grid
     StructuredGrid alg = assemble(algebraic);
     QualityReport r = assess_quality(alg, st.limits);

@@ -216,6 +216,50 @@ double cell_volume(const StructuredGrid& g, int i, int j, int k) {
   return raw_volume(g, i, j, k);
 }
 
+namespace {
+
+struct CornerCheck {
+  double jmin = 1.0;    // min scaled corner Jacobian (degenerate polar corners skipped)
+  double volume = 0.0;  // geometric 24-tetrahedron volume
+  bool polar = false;
+};
+
+CornerCheck corner_check(const StructuredGrid& g, int i, int j, int k, int hand, double tiny) {
+  auto P = [&](int a, int b, int c) -> const V3& { return g.point(i + a, j + b, k + c); };
+  CornerCheck r;
+  for (int a = 0; a < 2; ++a)
+    for (int b = 0; b < 2; ++b)
+      for (int c = 0; c < 2; ++c) {
+        const V3 ei = P(1, b, c) - P(0, b, c), ej = P(a, 1, c) - P(a, 0, c),
+                 ek = P(a, b, 1) - P(a, b, 0);
+        const double li = ei.norm(), lj = ej.norm(), lk = ek.norm();
+        if (li < tiny || lj < tiny || lk < tiny) {
+          r.polar = true;
+          continue;
+        }
+        r.jmin = std::min(r.jmin, hand * ei.dot(ej.cross(ek)) / (li * lj * lk));
+      }
+  r.volume = hand * raw_volume(g, i, j, k);
+  return r;
+}
+
+}  // namespace
+
+std::vector<char> positive_cells(const StructuredGrid& g, double min_jacobian) {
+  validate_layout(g);
+  const int hand = handedness(g);
+  const double tiny = 1e-12 * std::max(1.0, g.lpp);
+  std::vector<char> ok(g.cell_count(), 1);
+  std::size_t n = 0;
+  for (int k = 0; k + 1 < g.nk; ++k)
+    for (int j = 0; j + 1 < g.nj; ++j)
+      for (int i = 0; i + 1 < g.ni; ++i, ++n) {
+        const CornerCheck c = corner_check(g, i, j, k, hand, tiny);
+        if (c.jmin <= min_jacobian || !(c.volume > 0)) ok[n] = 0;
+      }
+  return ok;
+}
+
 QualityReport assess_quality(const StructuredGrid& g, const QualityLimits& limits) {
   validate_layout(g);
   QualityReport r;
@@ -228,22 +272,9 @@ QualityReport assess_quality(const StructuredGrid& g, const QualityLimits& limit
   for (int k = 0; k + 1 < g.nk; ++k)
     for (int j = 0; j + 1 < g.nj; ++j)
       for (int i = 0; i + 1 < g.ni; ++i) {
-        auto P = [&](int a, int b, int c) -> const V3& { return g.point(i + a, j + b, k + c); };
-        double jmin = 1.0;
-        bool polar = false;
-        for (int a = 0; a < 2; ++a)
-          for (int b = 0; b < 2; ++b)
-            for (int c = 0; c < 2; ++c) {
-              const V3 ei = P(1, b, c) - P(0, b, c), ej = P(a, 1, c) - P(a, 0, c),
-                       ek = P(a, b, 1) - P(a, b, 0);
-              const double li = ei.norm(), lj = ej.norm(), lk = ek.norm();
-              if (li < tiny || lj < tiny || lk < tiny) {
-                polar = true;
-                continue;
-              }
-              jmin = std::min(jmin, hand * ei.dot(ej.cross(ek)) / (li * lj * lk));
-            }
-        const double vol = hand * raw_volume(g, i, j, k);
+        const CornerCheck cc = corner_check(g, i, j, k, hand, tiny);
+        const double jmin = cc.jmin, vol = cc.volume;
+        const bool polar = cc.polar;
         if (polar) ++r.polar_cells;
         r.min_jacobian = std::min(r.min_jacobian, jmin);
         r.min_volume = std::min(r.min_volume, vol);
@@ -347,9 +378,14 @@ QualityReport assess_quality(const StructuredGrid& g, const QualityLimits& limit
     r.mean_non_orthogonality_deg =
         n_no ? std::acos(std::clamp(sum_no / static_cast<double>(n_no), -1.0, 1.0)) * to_deg : 0.0;
   }
-  // Wall orthogonality and folded wall faces.
-  double sum_angle = 0.0, sum_h = 0.0;
+  // Wall orthogonality and folded wall faces. A wall point on a symmetry row in the waterplane
+  // z = 0 (the double-body plane of the hull grid) must keep its grid line in that plane, so
+  // where the hull meets the waterplane obliquely the line cannot follow the wall normal: there
+  // the gated angle is measured against the normal projected into z = 0 (the closest a line in
+  // the plane can come), the raw angle to the wall normal itself is reported as well.
+  double sum_angle = 0.0, sum_raw = 0.0, sum_h = 0.0;
   std::size_t n_angle = 0, reported_fold = 0;
+  const double to_deg = 180.0 / std::numbers::pi;
   for (int j = 0; j < g.nj; ++j)
     for (int i = 1; i + 1 < g.ni; ++i) {
       if (j + 1 < g.nj && g.tag(Side::KMin, i, j) != Boundary::Wall) continue;
@@ -359,9 +395,19 @@ QualityReport assess_quality(const StructuredGrid& g, const QualityLimits& limit
       const V3 ek = g.point(i, j, 1) - g.point(i, j, 0);
       if (n.norm() < tiny || ek.norm() < tiny) continue;
       const double c = std::clamp(hand * n.dot(ek) / (n.norm() * ek.norm()), -1.0, 1.0);
-      const double angle = std::acos(std::abs(c)) * 180.0 / 3.14159265358979323846;
+      const double raw = std::acos(std::abs(c)) * to_deg;
+      double angle = raw;
+      const bool sym_row = (j == 0 && g.tag(Side::JMin, i, 0) == Boundary::Symmetry) ||
+                           (j == g.nj - 1 && g.tag(Side::JMax, i, 0) == Boundary::Symmetry);
+      if (sym_row && std::abs(g.point(i, j, 0).z()) <= tiny) {
+        const V3 np(n.x(), n.y(), 0.0);
+        if (np.norm() > tiny)
+          angle = std::acos(std::min(1.0, std::abs(np.dot(ek)) / (np.norm() * ek.norm()))) * to_deg;
+      }
       r.max_wall_angle_deg = std::max(r.max_wall_angle_deg, angle);
+      r.max_wall_angle_raw_deg = std::max(r.max_wall_angle_raw_deg, raw);
       sum_angle += angle;
+      sum_raw += raw;
       sum_h += ek.norm();
       ++n_angle;
       if (c <= 0) {  // the first grid line leaves the wall into the hull: the surface grid folds
@@ -371,6 +417,7 @@ QualityReport assess_quality(const StructuredGrid& g, const QualityLimits& limit
                                ": wall face folded (grid line enters the hull)");
       }
     }
+  r.mean_wall_angle_raw_deg = n_angle ? sum_raw / static_cast<double>(n_angle) : 0.0;
   r.mean_wall_angle_deg = n_angle ? sum_angle / static_cast<double>(n_angle) : 0.0;
   r.first_cell_height = n_angle ? sum_h / static_cast<double>(n_angle) : 0.0;
   // Expansion ratios along the three families of grid lines.
@@ -431,6 +478,8 @@ nlohmann::json to_json(const QualityReport& r) {
           {"min_volume", r.min_volume},
           {"max_wall_angle_deg", r.max_wall_angle_deg},
           {"mean_wall_angle_deg", r.mean_wall_angle_deg},
+          {"max_wall_angle_raw_deg", r.max_wall_angle_raw_deg},
+          {"mean_wall_angle_raw_deg", r.mean_wall_angle_raw_deg},
           {"max_expansion_ratio", r.max_expansion_ratio},
           {"max_expansion_at", r.max_expansion_at},
           {"first_cell_height", r.first_cell_height},

@@ -64,8 +64,8 @@ TEST_P(SharedHulls, EveryStationChainsAndTheCoarseGridIsBuilt) {
 // KVLCC2's stern cap (the frontal grid seen on the stern bulb top and aperture, under a deep,
 // narrow skeg section) lifts into quads with reflex corners; the cap untangling removes them,
 // the points stay on the NURBS, and the wall layer of the volume grid has no non-positive cell
-// (198 before, docs/grid.md). The rest of the volume grid is not yet asserted.
-TEST(SharedHullKvlcc2, SternCapUntangledAndWallLayerValid) {
+// (198 before, docs/grid.md), and the whole coarse grid passes the quality gate.
+TEST(SharedHullKvlcc2, SternCapUntangledAndCoarseGridPassesTheGate) {
   const auto path =
       std::filesystem::path(HULLOPT_SHARED_DIR) / "reference/hulls/kvlcc2/ship_kvlcc2.igs";
   if (!std::filesystem::exists(path))
@@ -113,11 +113,26 @@ TEST(SharedHullKvlcc2, SternCapUntangledAndWallLayerValid) {
   const auto r = grid::assess_quality(wall);
   EXPECT_EQ(r.negative_cells, 0u);
   EXPECT_GT(r.min_jacobian, 0.0);
+  // The whole grid passes the gate with the default set-up: the keel lines of the bulb end and
+  // of the aperture notch above it, which nearly followed each other once the blend turned them
+  // aft-down (12 cells at i 49, k 21-25), are untangled off the wall; the waterline rows at the
+  // counter are measured against the wall normal projected into z = 0 (raw angle 54 deg, the
+  // hull meets the waterplane at ~39 deg there).
+  EXPECT_TRUE(g.report.passed) << (g.report.failures.empty() ? "" : g.report.failures.front());
+  EXPECT_EQ(g.report.negative_cells, 0u);
+  EXPECT_EQ(g.report.folded_faces, 0u);
+  EXPECT_EQ(g.report.negative_pyramids, 0u);
+  EXPECT_GT(g.report.min_jacobian, 0.0);
+  EXPECT_LE(g.report.max_wall_angle_deg, 15.0);
+  EXPECT_GT(g.report.max_wall_angle_raw_deg, 45.0);  // the counter's waterline, not a defect
+  EXPECT_NO_THROW(grid::generate_hull_grid(hull, st));
   std::printf(
       "KVLCC2 coarse: reflex cap quads %d -> %d; wall layer min Jacobian %.3f; whole grid "
-      "%zu non-positive cells, min Jacobian %.3f, max wall angle %.1f deg\n",
+      "%zu non-positive cells, min Jacobian %.3f, max wall angle %.1f deg (raw %.1f deg), max "
+      "expansion %.2f\n",
       grid::detail::tangled_cap_quads(raw).reflex, t.reflex, r.min_jacobian,
-      g.report.negative_cells, g.report.min_jacobian, g.report.max_wall_angle_deg);
+      g.report.negative_cells, g.report.min_jacobian, g.report.max_wall_angle_deg,
+      g.report.max_wall_angle_raw_deg, g.report.max_expansion_ratio);
 }
 
 INSTANTIATE_TEST_SUITE_P(KvlccAndKcs, SharedHulls,

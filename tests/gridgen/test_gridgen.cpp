@@ -18,6 +18,7 @@
 #include "hullopt/nurbs/project.hpp"
 #include "surface_grid.hpp"
 #include "twisted_wall_cell.hpp"
+#include "volume_repair.hpp"
 
 using namespace hullopt;
 using grid::Boundary;
@@ -172,6 +173,104 @@ TEST(Quality, DetectsAFoldedWallFace) {
   const auto r = grid::assess_quality(g);
   EXPECT_FALSE(r.passed);
   EXPECT_GT(r.folded_faces, 0u);
+}
+
+// A hull side y = w + t z that meets the waterplane z = 0 at atan(1/t) from the vertical plane
+// (V flare, wall normal (0, 1, -t)/sqrt(1 + t^2)): the k lines follow the normal except on the
+// waterline row (j = nj - 1, tagged Symmetry like the hull grid's), whose line must stay in
+// z = 0 and leaves the wall at phi from the normal projected into z = 0, (0, 1, 0).
+grid::StructuredGrid oblique_waterline(double t, double phi, Boundary waterline_tag) {
+  grid::StructuredGrid g;
+  g.ni = 5, g.nj = 5, g.nk = 4;
+  g.points.resize(static_cast<std::size_t>(g.ni * g.nj * g.nk));
+  const Eigen::Vector3d n = Eigen::Vector3d(0.0, 1.0, -t).normalized();
+  const Eigen::Vector3d top(std::sin(phi), std::cos(phi), 0.0);
+  for (int k = 0; k < g.nk; ++k)
+    for (int j = 0; j < g.nj; ++j)
+      for (int i = 0; i < g.ni; ++i) {
+        const double z = -1.0 + static_cast<double>(j) / (g.nj - 1);
+        const Eigen::Vector3d wall(0.25 * i, 0.5 + t * z, z);
+        g.point(i, j, k) = wall + 0.1 * k * (j == g.nj - 1 ? top : n);
+      }
+  for (int s = 0; s < 6; ++s) g.fill_tags(static_cast<Side>(s), Boundary::FarField);
+  g.fill_tags(Side::KMin, Boundary::Wall);
+  g.fill_tags(Side::JMax, waterline_tag);
+  return g;
+}
+
+TEST(Quality, WaterlineRowsAreMeasuredAgainstTheNormalInTheWaterplane) {
+  const double t = 0.8, deg = 180.0 / std::numbers::pi;
+  const double flare = std::atan(t) * deg;  // raw angle of a line along (0, 1, 0): 38.66 deg
+  // Line in z = 0 along the projected normal: the best a waterline line can do. Gated 0, raw
+  // the flare angle; passes.
+  const auto r = grid::assess_quality(oblique_waterline(t, 0.0, Boundary::Symmetry));
+  EXPECT_NEAR(r.max_wall_angle_deg, 0.0, 1e-5);  // acos of a cosine within round-off of 1
+  EXPECT_NEAR(r.max_wall_angle_raw_deg, flare, 1e-9);
+  EXPECT_EQ(r.negative_cells, 0u);
+  EXPECT_TRUE(r.passed) << (r.failures.empty() ? "" : r.failures.front());
+  const auto j = grid::to_json(r);
+  EXPECT_NEAR(j["max_wall_angle_raw_deg"].get<double>(), flare, 1e-9);
+  EXPECT_TRUE(j.contains("mean_wall_angle_raw_deg"));
+  // A waterline line turned 25 deg inside z = 0 away from the projected normal: skewed, fails.
+  const double phi = 25.0 / deg;
+  const auto s = grid::assess_quality(oblique_waterline(t, phi, Boundary::Symmetry));
+  EXPECT_NEAR(s.max_wall_angle_deg, 25.0, 1e-9);
+  EXPECT_NEAR(s.max_wall_angle_raw_deg, std::acos(std::cos(phi) / std::hypot(1.0, t)) * deg, 1e-9);
+  EXPECT_FALSE(s.passed);
+  bool named = false;
+  for (const auto& f : s.failures) named |= f.find("wall-normal angle") != std::string::npos;
+  EXPECT_TRUE(named);
+  // The projection applies to symmetry rows only: the same row on a far-field side is measured
+  // against the wall normal itself and fails by the flare.
+  const auto o = grid::assess_quality(oblique_waterline(t, 0.0, Boundary::FarField));
+  EXPECT_NEAR(o.max_wall_angle_deg, flare, 1e-9);
+  EXPECT_FALSE(o.passed);
+}
+
+// A mirror-symmetric O-O-like block (y from -1 to 1, keel row j = nh - 1 on y = 0, k outward
+// along -z) with one point above the first layer pushed past its i + 1 neighbour (and its port
+// mirror): the untangling must give positive cells again without moving the wall, the first
+// layer or anything far from the fold, keep the mirror symmetry, and leave a valid grid alone.
+TEST(VolumeRepair, UntanglesAFoldOffTheWallAndLeavesValidGridsAlone) {
+  grid::StructuredGrid g;
+  g.ni = 9, g.nj = 9, g.nk = 8;
+  const int nh = 5;
+  g.points.resize(static_cast<std::size_t>(g.ni * g.nj * g.nk));
+  for (int k = 0; k < g.nk; ++k)
+    for (int j = 0; j < g.nj; ++j)
+      for (int i = 0; i < g.ni; ++i)
+        g.point(i, j, k) = Eigen::Vector3d(0.125 * i, -1.0 + 0.25 * j, -1.0 - 0.125 * k);
+  for (int s = 0; s < 6; ++s) g.fill_tags(static_cast<Side>(s), Boundary::FarField);
+  g.fill_tags(Side::KMin, Boundary::Wall);
+  grid::StructuredGrid valid = g;
+  EXPECT_EQ(grid::detail::untangle_off_wall(valid, nh, {}), 0);
+  EXPECT_EQ(valid.points, g.points);
+  const auto original = g.points;
+  g.point(4, 6, 3).x() += 0.2;  // past x(5) = 0.625 by 0.075
+  g.point(4, 2, 3).x() += 0.2;
+  ASSERT_GT(grid::assess_quality(g).negative_cells, 0u);
+  EXPECT_EQ(grid::detail::untangle_off_wall(g, nh, {}), 0);
+  const auto r = grid::assess_quality(g);
+  EXPECT_EQ(r.negative_cells, 0u);
+  EXPECT_EQ(r.negative_pyramids, 0u);
+  EXPECT_GT(r.min_jacobian, 0.0);
+  EXPECT_TRUE(r.passed) << (r.failures.empty() ? "" : r.failures.front());
+  for (int k = 0; k < g.nk; ++k)
+    for (int j = 0; j < g.nj; ++j)
+      for (int i = 0; i < g.ni; ++i) {
+        const auto& p = g.point(i, j, k);
+        const auto& m = g.point(i, g.nj - 1 - j, k);
+        EXPECT_EQ(p.x(), m.x());
+        EXPECT_EQ(p.y(), -m.y());
+        EXPECT_EQ(p.z(), m.z());
+        const bool near = std::abs(i - 4) <= 4 && std::abs(k - 3) <= 4;
+        if (k <= 1 || !near) {
+          EXPECT_EQ(p, original[static_cast<std::size_t>(i + g.ni * (j + g.nj * k))])
+              << i << " " << j << " " << k;
+        }
+      }
+  for (int k = 0; k < g.nk; ++k)
+    for (int i = 0; i < g.ni; ++i) EXPECT_EQ(g.point(i, nh - 1, k).y(), 0.0);
 }
 
 using hullopt::test::twisted_wall_cell;

@@ -13,8 +13,10 @@
 namespace hullopt::grid {
 
 struct QualityLimits {
-  double min_jacobian = 0.0;         ///< every cell's min scaled corner Jacobian must exceed this
-  double max_wall_angle_deg = 15.0;  ///< deviation of the first k edge from the wall normal
+  double min_jacobian = 0.0;  ///< every cell's min scaled corner Jacobian must exceed this
+  /// Deviation of the first k edge from the wall normal; on the waterline rows (symmetry rows in
+  /// z = 0) from the wall normal projected into z = 0, as their grid lines must stay in z = 0.
+  double max_wall_angle_deg = 15.0;
   double max_expansion_ratio = 4.0;  ///< ratio of neighbouring edge lengths along a grid line
   /// Finite-volume limit: the angle between an internal face's area vector and the line joining
   /// the two cell centres must stay below this (90: the centres on the wrong sides of the face).
@@ -31,7 +33,12 @@ struct QualityReport {
   std::size_t cells = 0;
   double min_jacobian = 0.0;  ///< min over cells of the scaled corner Jacobian (-1..1)
   double min_volume = 0.0;    ///< smallest cell volume (m^3)
+  /// First k edge vs the wall normal, gated: the waterline rows (wall points of a symmetry row in
+  /// z = 0) against the normal projected into z = 0, every other wall point against the normal.
   double max_wall_angle_deg = 0.0, mean_wall_angle_deg = 0.0;
+  /// The same against the wall normal itself everywhere (waterline rows included), not gated:
+  /// where the hull meets the waterplane at an angle, no line in z = 0 can get below it.
+  double max_wall_angle_raw_deg = 0.0, mean_wall_angle_raw_deg = 0.0;
   double max_expansion_ratio = 0.0;
   std::string max_expansion_at;    ///< where the largest ratio is
   double first_cell_height = 0.0;  ///< mean wall distance of the first k point (m)
@@ -83,6 +90,9 @@ std::array<double, 6> face_pyramids(const StructuredGrid& grid, int i, int j, in
 /// faces skipped) is positive, as face_pyramids measures it; 0 where the finite-volume check
 /// fails on one of its faces.
 std::vector<char> pyramid_valid_cells(const StructuredGrid& grid);
+/// Per cell (i fastest, then j, k): 1 when the cell passes the gate's cell test (min scaled
+/// corner Jacobian above min_jacobian, polar corners skipped, and positive volume), else 0.
+std::vector<char> positive_cells(const StructuredGrid& grid, double min_jacobian = 0.0);
 /// +1 or -1: the sign of the summed cell volumes (the grid's index orientation).
 int handedness(const StructuredGrid& grid);
 

@@ -1,0 +1,193 @@
+// Off-wall untangling of a volume grid whose marched lines nearly follow each other
+// (docs/grid.md, "Volume grid"): points above the first layer moved to raise the corner Jacobians
+// of the failing cells.
+#include "volume_repair.hpp"
+
+#include <Eigen/Geometry>
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace hullopt::grid::detail {
+
+using Point3 = Eigen::Vector3d;
+
+namespace {
+
+// Off-wall untangling (untangle_off_wall).
+constexpr int kUntangleRounds = 4;           // rounds, the moved region one ring wider each
+constexpr int kUntanglePasses = 12;          // Gauss-Seidel passes over the region per round
+constexpr double kUntangleTarget = 0.3;      // a point whose cells' min Jacobian reaches this stays
+constexpr double kUntangleExpansion = 0.75;  // moves keep expansion ratios below this x the limit
+
+// Corner measures of cell (i, j, k), relative to the grid's handedness, accumulated into q (the
+// smallest scaled corner Jacobian, as the gate measures it: degenerate polar corners skipped)
+// and u (the sum of the negative corner triple products over s3): a corner turned inside out
+// keeps a scaled Jacobian of -1 however far the point moves back, u still improves.
+void corner_measures(const StructuredGrid& g, int i, int j, int k, int hand, double tiny, double s3,
+                     double& q, double& u) {
+  for (int a = 0; a < 2; ++a)
+    for (int b = 0; b < 2; ++b)
+      for (int c = 0; c < 2; ++c) {
+        const Point3 ei = g.point(i + 1, j + b, k + c) - g.point(i, j + b, k + c),
+                     ej = g.point(i + a, j + 1, k + c) - g.point(i + a, j, k + c),
+                     ek = g.point(i + a, j + b, k + 1) - g.point(i + a, j + b, k);
+        const double li = ei.norm(), lj = ej.norm(), lk = ek.norm();
+        if (li < tiny || lj < tiny || lk < tiny) continue;
+        const double det = hand * ei.dot(ej.cross(ek));
+        q = std::min(q, det / (li * lj * lk));
+        u += std::min(0.0, det) / s3;
+      }
+}
+
+// Off-wall untangling of a grid that fails the cell or face-pyramid check: where marched lines
+// nearly follow each other (behind a propeller aperture the keel lines of the bulb end and of
+// the notch above it head along the keel edge between them once the blend turns them towards
+// the outer boundary), the points of the failing cells above the first layer (k >= 2, off the
+// poles and the outer boundary) and a few rings around them are moved one at a time to raise
+// the smallest corner Jacobian of their cells (compass search, step a quarter of the shortest
+// edge, halved when no move helps), keel points in y = 0, waterline points in z = 0, port the
+// mirror of starboard. Wall and first-layer points never move (first-cell height and wall
+// angle unchanged); a grid without failing cells is never touched. Returns the failing cells.
+}  // namespace
+
+int untangle_off_wall(StructuredGrid& g, int nh, const QualityLimits& limits) {
+  const int ni = g.ni, nj = g.nj, nk = g.nk;
+  const int hand = handedness(g);
+  const double tiny = 1e-12 * std::max(1.0, g.lpp);
+  auto failing = [&](std::vector<char>& bad) {
+    const std::vector<char> pos = positive_cells(g, limits.min_jacobian);
+    std::vector<char> pyr;
+    if (limits.face_pyramids_in_gate) pyr = pyramid_valid_cells(g);
+    bad.assign(pos.size(), 0);
+    int count = 0;
+    for (std::size_t c = 0; c < pos.size(); ++c)
+      if (!pos[c] || (!pyr.empty() && !pyr[c])) bad[c] = 1, ++count;
+    return count;
+  };
+  auto pid = [&](int i, int j, int k) { return static_cast<std::size_t>(i + ni * (j + nj * k)); };
+  std::vector<char> bad;
+  int best = failing(bad);
+  if (best == 0) return 0;
+  StructuredGrid best_grid = g;
+  std::vector<char> region(g.points.size(), 0);
+  // Starboard points only (j >= nh - 1); the port mirror follows.
+  auto add = [&](int i, int j, int k) {
+    if (j < nh - 1) j = nj - 1 - j;
+    if (i < 1 || i > ni - 2 || k < 2 || k > nk - 2) return;
+    region[pid(i, j, k)] = 1;
+  };
+  for (int round = 0; round < kUntangleRounds && best > 0; ++round) {
+    std::size_t c = 0;
+    for (int k = 0; k + 1 < nk; ++k)
+      for (int j = 0; j + 1 < nj; ++j)
+        for (int i = 0; i + 1 < ni; ++i, ++c)
+          if (bad[c])
+            for (int d = 0; d < 8; ++d) add(i + (d & 1), j + ((d >> 1) & 1), k + (d >> 2));
+    for (int ring = 0; ring <= round; ++ring) {
+      const std::vector<char> r0 = region;
+      for (int k = 0; k < nk; ++k)
+        for (int j = nh - 1; j < nj; ++j)
+          for (int i = 0; i < ni; ++i) {
+            if (!r0[pid(i, j, k)]) continue;
+            for (int d = -1; d <= 1; d += 2) {
+              add(i + d, j, k), add(i, j, k + d);
+              add(i, j + d <= nj - 1 ? j + d : j, k);
+            }
+          }
+    }
+    for (int pass = 0; pass < kUntanglePasses; ++pass)
+      for (int k = 2; k + 1 < nk; ++k)
+        for (int j = nh - 1; j < nj; ++j)
+          for (int i = 1; i + 1 < ni; ++i) {
+            if (!region[pid(i, j, k)]) continue;
+            double s3 = 1.0;  // set below, before the first use
+            struct Measure {
+              double q = 1.0, u = 0.0;
+              [[nodiscard]] bool better_than(const Measure& o) const {
+                return q > o.q + 1e-12 || (q >= o.q - 1e-12 && u > o.u);
+              }
+            };
+            auto quality = [&] {
+              Measure m;
+              for (int ck = k - 1; ck <= k; ++ck)
+                for (int cj = std::max(j - 1, nh - 1); cj <= std::min(j, nj - 2); ++cj)
+                  for (int ci = i - 1; ci <= i; ++ci)
+                    corner_measures(g, ci, cj, ck, hand, tiny, s3, m.q, m.u);
+              return m;
+            };
+            Point3& p = g.point(i, j, k);
+            Point3& mirror = g.point(i, nj - 1 - j, k);
+            auto set = [&](const Point3& v) {
+              p = v;
+              if (&mirror != &p) mirror = Point3(v.x(), -v.y(), v.z());
+            };
+            // Largest ratio of neighbouring edges on the grid lines through the point: a move
+            // may not raise it above the gate's limit (nor above what it was, if higher).
+            auto expansion = [&] {
+              double e = 1.0;
+              auto ratio = [&](const Point3& a, const Point3& b, const Point3& c3) {
+                const double l1 = (b - a).norm(), l2 = (c3 - b).norm();
+                if (l1 < tiny || l2 < tiny) return;
+                e = std::max(e, std::max(l1 / l2, l2 / l1));
+              };
+              for (int o = -2; o <= 0; ++o) {
+                if (i + o >= 0 && i + o + 2 < ni)
+                  ratio(g.point(i + o, j, k), g.point(i + o + 1, j, k), g.point(i + o + 2, j, k));
+                if (j + o >= 0 && j + o + 2 < nj)
+                  ratio(g.point(i, j + o, k), g.point(i, j + o + 1, k), g.point(i, j + o + 2, k));
+                if (k + o >= 0 && k + o + 2 < nk)
+                  ratio(g.point(i, j, k + o), g.point(i, j, k + o + 1), g.point(i, j, k + o + 2));
+              }
+              return e;
+            };
+            double step = std::numeric_limits<double>::infinity(), reach = 0.0;
+            for (int d = -1; d <= 1; d += 2) {
+              const int jj = j + d <= nj - 1 ? j + d : j - 1;
+              for (const Point3& o :
+                   {g.point(i + d, j, k), g.point(i, j, k + d), g.point(i, jj, k)}) {
+                step = std::min(step, (o - p).norm());
+                reach = std::max(reach, (o - p).norm());
+              }
+            }
+            s3 = std::max(reach * reach * reach, tiny);
+            Measure q = quality();
+            if (q.q >= kUntangleTarget) continue;
+            const double e_max =
+                std::max(kUntangleExpansion * limits.max_expansion_ratio, expansion());
+            step *= 0.25;
+            const double stop = 1e-3 * step;
+            while (step > stop && q.q < kUntangleTarget) {
+              const Point3 p0 = p;
+              Point3 best_p = p0;
+              Measure best_q = q;
+              for (int axis = 0; axis < 3; ++axis) {
+                if ((axis == 1 && j == nh - 1) || (axis == 2 && j == nj - 1)) continue;
+                for (int sgn = -1; sgn <= 1; sgn += 2) {
+                  Point3 t = p0;
+                  t[axis] += sgn * step;
+                  if (t.z() > 0.0) continue;
+                  set(t);
+                  if (expansion() > e_max) continue;
+                  const Measure qt = quality();
+                  if (qt.better_than(best_q)) best_q = qt, best_p = t;
+                }
+              }
+              set(best_p);
+              if (best_q.better_than(q))
+                q = best_q;
+              else
+                step *= 0.5;
+            }
+          }
+    const int now = failing(bad);
+    if (now < best) {
+      best = now;
+      best_grid = g;
+    }
+  }
+  g = std::move(best_grid);
+  return best;
+}
+
+}  // namespace hullopt::grid::detail
