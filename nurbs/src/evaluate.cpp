@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
 
 #include <Eigen/Geometry>
 
@@ -28,13 +29,22 @@ int find_span(const std::vector<double>& knots, int degree, double u) {
   return static_cast<int>(it - knots.begin()) - 1;
 }
 
-void basis_functions(const std::vector<double>& knots, int degree, int span, double u,
-                     double* out) {
-  constexpr int kMaxDegree = 31;
+namespace {
+
+constexpr int kMaxDegree = 25;  // IGES allows up to degree 25 (OCCT's limit as well)
+
+// The evaluation routines below are templates on the degrees (and the derivative order), -1 for
+// "at run time": the hydrostatics and the sections evaluate bicubic patches millions of times per
+// design, and with the loop bounds known the compiler unrolls them. The arithmetic is the same
+// in every instance, operation for operation, so the results are bit-identical.
+template <int P>
+void basis_functions_t(const std::vector<double>& knots, int degree, int span, double u,
+                       double* out) {
+  const int p = P >= 0 ? P : degree;
   double left[kMaxDegree + 1];
   double right[kMaxDegree + 1];
   out[0] = 1.0;
-  for (int j = 1; j <= degree; ++j) {
+  for (int j = 1; j <= p; ++j) {
     left[j] = u - knots[static_cast<size_t>(span + 1 - j)];
     right[j] = knots[static_cast<size_t>(span + j)] - u;
     double saved = 0.0;
@@ -47,14 +57,22 @@ void basis_functions(const std::vector<double>& knots, int degree, int span, dou
   }
 }
 
-namespace {
-constexpr int kMaxDegree = 25;  // IGES allows up to degree 25 (OCCT's limit as well)
 }  // namespace
 
+void basis_functions(const std::vector<double>& knots, int degree, int span, double u,
+                     double* out) {
+  if (degree == 3) return basis_functions_t<3>(knots, degree, span, u, out);
+  basis_functions_t<-1>(knots, degree, span, u, out);
+}
+
+namespace {
+
 // The NURBS Book A2.3 on stack storage: out[k * (degree + 1) + j] = d^k N_{span-degree+j}/du^k.
-void basis_derivatives_into(const std::vector<double>& knots, int degree, int span, double u, int n,
-                            double* out) {
-  const int p = degree;
+template <int P, int N>
+void basis_derivatives_t(const std::vector<double>& knots, int degree, int span, double u,
+                         int n_runtime, double* out) {
+  const int p = P >= 0 ? P : degree;
+  const int n = N >= 0 ? N : n_runtime;
   double ndu[kMaxDegree + 1][kMaxDegree + 1];
   double left[kMaxDegree + 1], right[kMaxDegree + 1];
   double a[2][kMaxDegree + 1];
@@ -105,6 +123,14 @@ void basis_derivatives_into(const std::vector<double>& knots, int degree, int sp
     for (int j = 0; j <= p; ++j) out[k * w + j] *= factor;
     factor *= (p - k);
   }
+}
+
+}  // namespace
+
+void basis_derivatives_into(const std::vector<double>& knots, int degree, int span, double u, int n,
+                            double* out) {
+  if (degree == 3 && n == 1) return basis_derivatives_t<3, 1>(knots, degree, span, u, n, out);
+  basis_derivatives_t<-1, -1>(knots, degree, span, u, n, out);
 }
 
 void basis_derivatives(const std::vector<double>& knots, int degree, int span, double u, int n,
@@ -174,13 +200,16 @@ Point3 point(const Curve& curve, double u) {
   return s / w;
 }
 
-Point3 point(const Surface& surface, double u, double v) {
-  const int p = surface.degree_u, q = surface.degree_v;
+namespace {
+
+template <int P, int Q>
+Point3 point_t(const Surface& surface, double u, double v) {
+  const int p = P >= 0 ? P : surface.degree_u, q = Q >= 0 ? Q : surface.degree_v;
   const int su = find_span(surface.knots_u, p, u);
   const int sv = find_span(surface.knots_v, q, v);
   double nu[32], nv[32];
-  basis_functions(surface.knots_u, p, su, u, nu);
-  basis_functions(surface.knots_v, q, sv, v, nv);
+  basis_functions_t<P>(surface.knots_u, p, su, u, nu);
+  basis_functions_t<Q>(surface.knots_v, q, sv, v, nv);
   Point3 s = Point3::Zero();
   double w = 0.0;
   for (int i = 0; i <= p; ++i) {
@@ -195,20 +224,22 @@ Point3 point(const Surface& surface, double u, double v) {
   return s / w;
 }
 
-SurfaceDerivatives derivatives(const Surface& surface, double u, double v, int order) {
-  const int p = surface.degree_u, q = surface.degree_v;
-  const int su = find_span(surface.knots_u, p, u);
-  const int sv = find_span(surface.knots_v, q, v);
-  const int d = std::clamp(order, 0, 2);
-  double bu[3 * (kMaxDegree + 1)] = {}, bv[3 * (kMaxDegree + 1)] = {};
-  basis_derivatives_into(surface.knots_u, p, su, u, std::min(d, p), bu);
-  basis_derivatives_into(surface.knots_v, q, sv, v, std::min(d, q), bv);
-  const auto NU = [&](int k, int i) { return k > p ? 0.0 : bu[k * (p + 1) + i]; };
+}  // namespace
+
+Point3 point(const Surface& surface, double u, double v) {
+  if (surface.degree_u == 3 && surface.degree_v == 3) return point_t<3, 3>(surface, u, v);
+  return point_t<-1, -1>(surface, u, v);
+}
+
+namespace {
+
+// The v contraction of the homogeneous poles: t[l][i] = Σ_j N_j^(l)(v) Pw_ij for the p + 1 pole
+// rows of u span su. It depends on v and su only, so points that share them share it.
+template <int P, int Q, int D>
+void contract_v(const Surface& surface, int p, int q, int d_runtime, int su, int sv,
+                const double* bv, Vec4 (*t)[kMaxDegree + 1]) {
+  const int d = D >= 0 ? D : d_runtime;
   const auto NV = [&](int k, int j) { return k > q ? 0.0 : bv[k * (q + 1) + j]; };
-  // Homogeneous partial derivatives A(k, l) for k + l <= d, contracted over v first (t[l][i] =
-  // Σ_j N_j^(l) Pw_ij), then over u: (p+1)(q+1)(d+1) + (p+1)(d+1)(d+2)/2 products instead of
-  // (p+1)(q+1)(d+1)(d+2)/2 — the evaluation is most of the hydrostatics' time.
-  Vec4 t[3][kMaxDegree + 1];
   for (int l = 0; l <= d; ++l)
     for (int i = 0; i <= p; ++i) t[l][i].setZero();
   const bool rational = surface.rational();
@@ -222,13 +253,22 @@ SurfaceDerivatives derivatives(const Surface& surface, double u, double v, int o
       for (int l = 0; l <= d; ++l) t[l][i] += NV(l, j) * pw;
     }
   }
-  Vec4 a[3][3];
+}
+
+// The u contraction and the rational quotient rule (The NURBS Book A4.4).
+template <int P, int D>
+SurfaceDerivatives contract_u(int p, int d_runtime, const double* bu,
+                              const Vec4 (*t)[kMaxDegree + 1]) {
+  const int d = D >= 0 ? D : d_runtime;
+  const auto NU = [&](int k, int i) { return k > p ? 0.0 : bu[k * (p + 1) + i]; };
+  Vec4 a[3][3];  // only k + l <= d is used; the rest zeroed so the unrolled code reads no garbage
+  for (auto& row : a)
+    for (Vec4& e : row) e.setZero();
   for (int k = 0; k <= d; ++k)
     for (int l = 0; k + l <= d; ++l) {
       a[k][l].setZero();
       for (int i = 0; i <= p; ++i) a[k][l] += NU(k, i) * t[l][i];
     }
-  // Rational derivatives, The NURBS Book A4.4.
   Point3 s[3][3];
   for (int k = 0; k <= d; ++k) {
     for (int l = 0; k + l <= d; ++l) {
@@ -255,6 +295,75 @@ SurfaceDerivatives derivatives(const Surface& surface, double u, double v, int o
     out.svv = s[0][2];
   }
   return out;
+}
+
+template <int P, int Q, int D>
+SurfaceDerivatives derivatives_t(const Surface& surface, double u, double v, int order) {
+  const int p = P >= 0 ? P : surface.degree_u, q = Q >= 0 ? Q : surface.degree_v;
+  const int su = find_span(surface.knots_u, p, u);
+  const int sv = find_span(surface.knots_v, q, v);
+  const int d = D >= 0 ? D : std::clamp(order, 0, 2);
+  double bu[3 * (kMaxDegree + 1)] = {}, bv[3 * (kMaxDegree + 1)] = {};
+  constexpr int du = P >= 0 && D >= 0 ? std::min(P, D) : -1;
+  constexpr int dv = Q >= 0 && D >= 0 ? std::min(Q, D) : -1;
+  basis_derivatives_t<P, du>(surface.knots_u, p, su, u, std::min(d, p), bu);
+  basis_derivatives_t<Q, dv>(surface.knots_v, q, sv, v, std::min(d, q), bv);
+  // Homogeneous partial derivatives A(k, l) for k + l <= d, contracted over v first (t[l][i] =
+  // Σ_j N_j^(l) Pw_ij), then over u: (p+1)(q+1)(d+1) + (p+1)(d+1)(d+2)/2 products instead of
+  // (p+1)(q+1)(d+1)(d+2)/2 — the evaluation is most of the hydrostatics' time.
+  Vec4 t[3][kMaxDegree + 1];
+  contract_v<P, Q, D>(surface, p, q, d, su, sv, bv, t);
+  return contract_u<P, D>(p, d, bu, t);
+}
+
+// First derivatives on a tensor grid: the basis functions once per node line and the v
+// contraction once per (v node, u span), then per point only the u contraction — each point's
+// arithmetic is that of derivatives_t, so the values are the same bit for bit.
+template <int P, int Q>
+void derivatives_grid_t(const Surface& surface, const double* us, int nu, const double* vs, int nv,
+                        SurfaceDerivatives* out) {
+  const int p = P >= 0 ? P : surface.degree_u, q = Q >= 0 ? Q : surface.degree_v;
+  constexpr int du = P >= 0 ? std::min(P, 1) : -1;
+  constexpr int dv = Q >= 0 ? std::min(Q, 1) : -1;
+  constexpr int kMaxGrid = 32;
+  int span_u[kMaxGrid];
+  double bu[kMaxGrid][3 * (kMaxDegree + 1)] = {};
+  for (int a = 0; a < nu; ++a) {
+    span_u[a] = find_span(surface.knots_u, p, us[a]);
+    basis_derivatives_t<P, du>(surface.knots_u, p, span_u[a], us[a], std::min(1, p), bu[a]);
+  }
+  Vec4 t[3][kMaxDegree + 1];
+  for (int b = 0; b < nv; ++b) {
+    const int sv = find_span(surface.knots_v, q, vs[b]);
+    double bv[3 * (kMaxDegree + 1)] = {};
+    basis_derivatives_t<Q, dv>(surface.knots_v, q, sv, vs[b], std::min(1, q), bv);
+    int done = -1;
+    for (int a = 0; a < nu; ++a) {
+      if (span_u[a] != done) {
+        contract_v<P, Q, P >= 0 ? 1 : -1>(surface, p, q, 1, span_u[a], sv, bv, t);
+        done = span_u[a];
+      }
+      out[a * nv + b] = contract_u < P, P >= 0 ? 1 : -1 > (p, 1, bu[a], t);
+    }
+  }
+}
+
+}  // namespace
+
+SurfaceDerivatives derivatives(const Surface& surface, double u, double v, int order) {
+  if (surface.degree_u == 3 && surface.degree_v == 3) {
+    if (order == 1) return derivatives_t<3, 3, 1>(surface, u, v, order);
+    if (order >= 2) return derivatives_t<3, 3, 2>(surface, u, v, order);
+  }
+  return derivatives_t<-1, -1, -1>(surface, u, v, order);
+}
+
+void derivatives_grid(const Surface& surface, const double* us, int nu, const double* vs, int nv,
+                      SurfaceDerivatives* out) {
+  if (nu > 32) throw std::invalid_argument("derivatives_grid: at most 32 u nodes");
+  if (surface.degree_u == 3 && surface.degree_v == 3)
+    return derivatives_grid_t<3, 3>(surface, us, nu, vs, nv, out);
+  derivatives_grid_t<-1, -1>(surface, us, nu, vs, nv, out);
 }
 
 Point3 normal(const Surface& surface, double u, double v) {

@@ -325,6 +325,27 @@ void accumulate_untrimmed(const Domain& dom, double u0, double u1, double v0, do
   const GaussRule& g = gauss_legendre(opt.gauss_points);
   const double hu = 0.5 * (u1 - u0), hv = 0.5 * (v1 - v0);
   const bool check_each = !uniform || depth == 0;
+  const int n = static_cast<int>(g.nodes.size());
+  constexpr int kGrid = 16;  // the tensor-grid evaluation shares the basis functions
+  if (n <= kGrid) {
+    double us[kGrid], vs[kGrid];
+    for (int a = 0; a < n; ++a) {
+      us[a] = u0 + hu * (1.0 + g.nodes[static_cast<size_t>(a)]);
+      vs[a] = v0 + hv * (1.0 + g.nodes[static_cast<size_t>(a)]);
+    }
+    SurfaceDerivatives ds[kGrid * kGrid];
+    derivatives_grid(dom.s, us, n, vs, n, ds);
+    for (int a = 0; a < n; ++a)
+      for (int b = 0; b < n; ++b) {
+        const SurfaceDerivatives& d = ds[a * n + b];
+        const int k = check_each ? dom.bin(us[a], vs[b], d.s) : first;
+        if (k < 0) continue;
+        add_point(d,
+                  g.weights[static_cast<size_t>(a)] * g.weights[static_cast<size_t>(b)] * hu * hv,
+                  out[k]);
+      }
+    return;
+  }
   for (size_t a = 0; a < g.nodes.size(); ++a)
     for (size_t b = 0; b < g.nodes.size(); ++b) {
       const double u = u0 + hu * (1.0 + g.nodes[a]), v = v0 + hv * (1.0 + g.nodes[b]);

@@ -49,17 +49,39 @@ std::vector<SectionPolyline> level_section_impl(const Patch& patch, const Level&
     return out;
   };
   const auto span_u = spans(s.knots_u, s.degree_u), span_v = spans(s.knots_v, s.degree_v);
+  // The pole box of span (a, b) in two passes: over the span's poles along v for every pole row,
+  // then over the rows of span a (the same minima and maxima, a third of the comparisons).
   std::vector<char> active(span_u.size() * span_v.size(), 0);
-  for (size_t a = 0; a < span_u.size(); ++a)
-    for (size_t b = 0; b < span_v.size(); ++b) {
-      Point3 lo = s.pole(span_u[a] - s.degree_u, span_v[b] - s.degree_v), hi = lo;
-      for (int i = span_u[a] - s.degree_u; i <= span_u[a]; ++i)
-        for (int j = span_v[b] - s.degree_v; j <= span_v[b]; ++j) {
+  std::vector<char> row_active(span_u.size(), 0);  // any active span in u span a
+  {
+    const auto nrow = static_cast<size_t>(s.count_u);
+    std::vector<Point3> row_lo(nrow * span_v.size()), row_hi(nrow * span_v.size());
+    for (size_t b = 0; b < span_v.size(); ++b)
+      for (int i = 0; i < s.count_u; ++i) {
+        Point3 lo = s.pole(i, span_v[b] - s.degree_v), hi = lo;
+        for (int j = span_v[b] - s.degree_v + 1; j <= span_v[b]; ++j) {
           lo = lo.cwiseMin(s.pole(i, j));
           hi = hi.cwiseMax(s.pole(i, j));
         }
-      active[a * span_v.size() + b] = level.may_cross(lo, hi) ? 1 : 0;
-    }
+        row_lo[b * nrow + static_cast<size_t>(i)] = lo;
+        row_hi[b * nrow + static_cast<size_t>(i)] = hi;
+      }
+    for (size_t a = 0; a < span_u.size(); ++a)
+      for (size_t b = 0; b < span_v.size(); ++b) {
+        const size_t first = b * nrow + static_cast<size_t>(span_u[a] - s.degree_u);
+        Point3 lo = row_lo[first], hi = row_hi[first];
+        for (int i = 1; i <= s.degree_u; ++i) {
+          lo = lo.cwiseMin(row_lo[first + static_cast<size_t>(i)]);
+          hi = hi.cwiseMax(row_hi[first + static_cast<size_t>(i)]);
+        }
+        const char on = level.may_cross(lo, hi) ? 1 : 0;
+        active[a * span_v.size() + b] = on;
+        row_active[a] = static_cast<char>(row_active[a] | on);
+      }
+  }
+  const auto row_any = [&](size_t i) {
+    return row_active[std::min(i / static_cast<size_t>(resolution), span_u.size() - 1)] != 0;
+  };
   const auto cell_active = [&](size_t i, size_t j) {
     const size_t a = std::min(i / static_cast<size_t>(resolution), span_u.size() - 1);
     const size_t b = std::min(j / static_cast<size_t>(resolution), span_v.size() - 1);
@@ -113,7 +135,8 @@ std::vector<SectionPolyline> level_section_impl(const Patch& patch, const Level&
 
   // Segments per cell (marching squares; saddles resolved by the cell-centre value).
   std::vector<std::pair<int, int>> segments;
-  for (size_t i = 0; i + 1 < nu; ++i)
+  for (size_t i = 0; i + 1 < nu; ++i) {
+    if (!row_any(i)) continue;  // the same cells in the same order, without visiting every one
     for (size_t j = 0; j + 1 < nv; ++j) {
       if (!cell_active(i, j)) continue;
       const double c00 = node(i, j), c10 = node(i + 1, j);
@@ -136,6 +159,7 @@ std::vector<SectionPolyline> level_section_impl(const Patch& patch, const Level&
         }
       }
     }
+  }
 
   // Drop segments outside the trim, then chain the rest through shared crossings.
   std::vector<std::vector<int>> links(crossings.size());

@@ -394,7 +394,10 @@ GeometricConstraints geometric_constraints(const MainDimensions& ref, double ref
 }
 
 Reference make_reference(const HullSurface& hull) {
-  const Hydrostatics h = hydrostatics(hull);
+  return make_reference(hull, hydrostatics(hull));
+}
+
+Reference make_reference(const HullSurface& hull, const Hydrostatics& h) {
   return {main_dimensions(hull, h), h.volume};
 }
 

@@ -191,6 +191,74 @@ TEST(Surface, DerivativesAgreeWithFiniteDifferences) {
   }
 }
 
+// The bicubic evaluation has its own unrolled instances (evaluate.cpp): a rational bicubic
+// Bézier patch against the closed form, Bernstein polynomials and the quotient rule.
+TEST(Surface, BicubicBezierAgreesWithBernsteinClosedForm) {
+  std::mt19937 rng(11);
+  for (const bool rational : {false, true}) {
+    const Surface s = random_surface(rng, 3, 3, 4, 4, rational);
+    const auto bern = [](int i, double t) {
+      const double c[4] = {1, 3, 3, 1};
+      return c[i] * std::pow(t, i) * std::pow(1 - t, 3 - i);
+    };
+    const auto dbern = [](int i, double t) {
+      const double c[4] = {1, 3, 3, 1};
+      return c[i] * ((i > 0 ? i * std::pow(t, i - 1) * std::pow(1 - t, 3 - i) : 0.0) -
+                     (i < 3 ? (3 - i) * std::pow(t, i) * std::pow(1 - t, 2 - i) : 0.0));
+    };
+    for (const double u : {0.0, 0.17, 0.5, 0.93, 1.0})
+      for (const double v : {0.0, 0.31, 0.77, 1.0}) {
+        Point3 a = Point3::Zero(), au = a, av = a;
+        double w = 0, wu = 0, wv = 0;
+        for (int i = 0; i < 4; ++i)
+          for (int j = 0; j < 4; ++j) {
+            const double wij = s.weight(i, j);
+            const double b = bern(i, u) * bern(j, v), bu = dbern(i, u) * bern(j, v),
+                         bv = bern(i, u) * dbern(j, v);
+            a += b * wij * s.pole(i, j);
+            au += bu * wij * s.pole(i, j);
+            av += bv * wij * s.pole(i, j);
+            w += b * wij;
+            wu += bu * wij;
+            wv += bv * wij;
+          }
+        const Point3 p = a / w, pu = (au - wu * p) / w, pv = (av - wv * p) / w;
+        const auto d = derivatives(s, u, v, 1);
+        EXPECT_LT((d.s - p).norm(), 1e-13);
+        EXPECT_LT((point(s, u, v) - p).norm(), 1e-13);
+        EXPECT_LT((d.su - pu).norm(), 1e-12 * (1 + pu.norm()));
+        EXPECT_LT((d.sv - pv).norm(), 1e-12 * (1 + pv.norm()));
+        const auto d2 = derivatives(s, u, v, 2);
+        EXPECT_LT((d2.su - pu).norm(), 1e-12 * (1 + pu.norm()));
+      }
+  }
+}
+
+// derivatives_grid shares the basis functions and the v contraction between grid points; each
+// value must be exactly derivatives(s, u, v, 1) (the hydrostatics rely on it to stay unchanged).
+TEST(Surface, DerivativesGridIsBitIdenticalToPointwise) {
+  std::mt19937 rng(5);
+  for (int trial = 0; trial < 16; ++trial) {
+    const int p = 1 + trial % 4, q = 1 + (trial / 4) % 4;
+    const Surface s = random_surface(rng, p, q, 9, 8, trial % 3 == 0);
+    // Nodes across several spans and on the range's ends.
+    const double us[] = {0.0, 0.05, 0.2, 0.21, 0.5, 0.83, 1.0};
+    const double vs[] = {0.0, 0.33, 0.34, 0.6, 0.99, 1.0};
+    SurfaceDerivatives g[7 * 6];
+    derivatives_grid(s, us, 7, vs, 6, g);
+    for (int a = 0; a < 7; ++a)
+      for (int b = 0; b < 6; ++b) {
+        const auto d = derivatives(s, us[a], vs[b], 1);
+        const SurfaceDerivatives& e = g[a * 6 + b];
+        for (int k = 0; k < 3; ++k) {
+          EXPECT_EQ(d.s[k], e.s[k]) << p << " " << q << " " << a << " " << b;
+          EXPECT_EQ(d.su[k], e.su[k]);
+          EXPECT_EQ(d.sv[k], e.sv[k]);
+        }
+      }
+  }
+}
+
 TEST(Surface, KnotInsertionAndElevationKeepTheGeometry) {
   std::mt19937 rng(11);
   const Surface s = random_surface(rng, 3, 2, 6, 5, true);

@@ -202,7 +202,8 @@ ModifiedDesign modify_and_measure(const Parents& parents, const DesignSpace& spa
   try {
     e = nurbs::evaluate_design(
         modify_parents(parents), {d.t, d.dcp, d.dlp},
-        nurbs::make_reference(parents.hulls[static_cast<std::size_t>(parents.reference)]),
+        nurbs::make_reference(parents.hulls[static_cast<std::size_t>(parents.reference)],
+                              parents.reference_hydrostatics()),
         design_limits(space));
   } catch (const std::invalid_argument& ex) {  // BlendError, ModifyError: a design outside its box
     throw StageFailure("modify", ex.what());

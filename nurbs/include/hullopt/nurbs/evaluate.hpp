@@ -36,6 +36,11 @@ struct SurfaceDerivatives {
 Point3 point(const Surface& surface, double u, double v);
 // order 1 fills s, su, sv; order 2 fills everything.
 SurfaceDerivatives derivatives(const Surface& surface, double u, double v, int order = 2);
+// First derivatives (order 1) at every point of the grid us[a] x vs[b] (nu <= 32), into
+// out[a * nv + b]: the same values as derivatives(surface, us[a], vs[b], 1), bit for bit, at a
+// fraction of the cost (the basis functions once per grid line, the v contraction once per row).
+void derivatives_grid(const Surface& surface, const double* us, int nu, const double* vs, int nv,
+                      SurfaceDerivatives* out);
 
 // Unit normal su x sv (zero vector where the surface is degenerate).
 Point3 normal(const Surface& surface, double u, double v);

@@ -144,6 +144,9 @@ struct Reference {
   double volume = 0.0;
 };
 Reference make_reference(const HullSurface& hull);
+// The same from the hull's hydrostatics when they are at hand (a study computes the parents' once;
+// make_reference(hull) computes them again, a third of a design evaluation's time).
+Reference make_reference(const HullSurface& hull, const Hydrostatics& hydrostatics);
 DesignEvaluation evaluate_design(const Parents& parents, const Design& design,
                                  const Reference& reference, const DesignLimits& limits = {},
                                  const ConstraintSettings& settings = {});
