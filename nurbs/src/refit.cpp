@@ -62,23 +62,40 @@ Polyline chain(std::vector<Polyline> pieces) {
         reverse = e == 1;
       }
     }
+  // Distance from p to the chain so far, its end point left out.
+  const auto to_chain = [&](const Point3& p) {
+    double d = std::numeric_limits<double>::infinity();
+    for (size_t k = 0; k + 1 < out.size(); ++k) d = std::min(d, (out[k] - p).norm());
+    return d;
+  };
   while (true) {
     Polyline piece = std::move(pieces[best]);
     pieces.erase(pieces.begin() + static_cast<std::ptrdiff_t>(best));
     if (reverse) std::reverse(piece.begin(), piece.end());
     const size_t skip = !out.empty() && (out.back() - piece.front()).norm() < 1e-12 ? 1 : 0;
     out.insert(out.end(), piece.begin() + static_cast<std::ptrdiff_t>(skip), piece.end());
-    if (pieces.empty()) break;
-    double gap = std::numeric_limits<double>::infinity();
-    for (size_t k = 0; k < pieces.size(); ++k)
-      for (int e = 0; e < 2; ++e) {
-        const double d = ((e == 0 ? pieces[k].front() : pieces[k].back()) - out.back()).norm();
-        if (d < gap) {
-          gap = d;
-          best = k;
-          reverse = e == 1;
+    for (bool found = false; !found && !pieces.empty();) {
+      double gap = std::numeric_limits<double>::infinity();
+      for (size_t k = 0; k < pieces.size(); ++k)
+        for (int e = 0; e < 2; ++e) {
+          const double d = ((e == 0 ? pieces[k].front() : pieces[k].back()) - out.back()).norm();
+          if (d < gap) {
+            gap = d;
+            best = k;
+            reverse = e == 1;
+          }
         }
-      }
+      // A piece both of whose ends lie far closer to the chain already built than to its end is
+      // a second branch of a cut that grazes a face (KCS's station at u = 4/240 cut a 5 cm stub
+      // along the flat keel beside its own keel piece): appended, it closed the station with a
+      // bridge from the top back down to the keel, and the turn-back filter below then ate the
+      // stem piece from the top down, leaving a straight cut through the bulb on the
+      // centreplane. Dropped.
+      const Polyline& c = pieces[best];
+      found = !(to_chain(c.front()) < 0.5 * gap && to_chain(c.back()) < 0.5 * gap);
+      if (!found) pieces.erase(pieces.begin() + static_cast<std::ptrdiff_t>(best));
+    }
+    if (pieces.empty()) break;
   }
   if (out.front().z() > out.back().z()) std::reverse(out.begin(), out.end());
   // Faces overlap a little at their seams, so the chain can run back over a stub: drop points

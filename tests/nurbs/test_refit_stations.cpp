@@ -74,3 +74,33 @@ TEST(Refit, Kvlcc2OntoTheCommonLayout) {
   EXPECT_LT(std::abs(rep.wetted_surface_change), 1e-3);
   EXPECT_LT(std::abs(rep.lcb_change), 1e-3);
 }
+
+TEST(Refit, KcsBowStationsReachTheTop) {
+  const auto file =
+      std::filesystem::path(HULLOPT_SHARED_DIR) / "reference" / "hulls" / "kcs" / "ship_kcs.igs";
+  if (!std::filesystem::exists(file)) GTEST_SKIP() << "no " << file << " (../shared absent)";
+  FrameOptions f;
+  f.draft = 0.3418;  // T = 10.8 m at 1:31.6
+  FrameReport fr;
+  const HullSurface k = to_ship_frame(hullopt::iges::read_iges(file).patches, f, fr);
+  const RefitLayout layout;
+  const HullSurface r = refit(k, layout);
+  // 61 x 61 samples per face and patch: the 41 x 41 of the other tests stepped over the fold that
+  // one bow station made (9.4e-3 Lpp refit to original, docs/geometry.md §7).
+  const RefitReport rep = refit_deviation(k, r, layout, 60);
+  print_refit("KCS", k, rep);
+  // The refit's top edge is the top, all along: a station that lost its upper part (the stem)
+  // put it down inside the bulb.
+  const Surface& fore = r.patches[0].surface;
+  for (int a = 0; a <= 400; ++a) {
+    const double u = fore.u_min() + (fore.u_max() - fore.u_min()) * a / 400.0;
+    EXPECT_GT(point(fore, u, fore.v_min()).z(), refit_top(k, layout) - 1e-3 * k.draft) << u;
+  }
+  EXPECT_LT(rep.max_refit_to_original, 5e-4 * k.lpp);  // measured 1.9e-4 (9.4e-3 before)
+  // Original to refit: 1.8e-3 at the transom's top corner (x/Lpp 1.026, z 0.100 m), where the
+  // refit's top cut meets the transom's edge; KVLCC2's 5e-4 is not met there.
+  EXPECT_LT(rep.max_deviation, 2.5e-3 * k.lpp);
+  EXPECT_LT(std::abs(rep.volume_change), 1e-3);          // measured -1.2e-5
+  EXPECT_LT(std::abs(rep.wetted_surface_change), 1e-3);  // measured +1.1e-4 (+5.7e-3 before)
+  EXPECT_LT(std::abs(rep.lcb_change), 1e-3);
+}
