@@ -97,8 +97,8 @@ TEST(Refit, KcsBowStationsReachTheTop) {
     EXPECT_GT(point(fore, u, fore.v_min()).z(), refit_top(k, layout) - 1e-3 * k.draft) << u;
   }
   EXPECT_LT(rep.max_refit_to_original, 5e-4 * k.lpp);  // measured 1.9e-4 (9.4e-3 before)
-  // Original to refit: 1.8e-3 at the transom's top corner (x/Lpp 1.026, z 0.100 m), where the
-  // refit's top cut meets the transom's edge; KVLCC2's 5e-4 is not met there.
+  // Original to refit: 1.8e-3 at the transom's top corner (x/Lpp 1.026, z 0.100 m), where one
+  // stern station stops short of the top (docs/geometry.md §7); KVLCC2's 5e-4 is not met there.
   EXPECT_LT(rep.max_deviation, 2.5e-3 * k.lpp);
   EXPECT_LT(std::abs(rep.volume_change), 1e-3);          // measured -1.2e-5
   EXPECT_LT(std::abs(rep.wetted_surface_change), 1e-3);  // measured +1.1e-4 (+5.7e-3 before)
