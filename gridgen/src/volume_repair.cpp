@@ -48,7 +48,9 @@ void corner_measures(const StructuredGrid& g, int i, int j, int k, int hand, dou
 // the smallest corner Jacobian of their cells (compass search, step a quarter of the shortest
 // edge, halved when no move helps), keel points in y = 0, waterline points in z = 0, port the
 // mirror of starboard. Wall and first-layer points never move (first-cell height and wall
-// angle unchanged); a grid without failing cells is never touched. Returns the failing cells.
+// angle unchanged); a grid without failing cells, or with a failing wall-layer cell (a surface
+// grid defect no move above the first layer can cure), is never touched. Returns the failing
+// cells.
 }  // namespace
 
 int untangle_off_wall(StructuredGrid& g, int nh, const QualityLimits& limits) {
@@ -69,6 +71,11 @@ int untangle_off_wall(StructuredGrid& g, int nh, const QualityLimits& limits) {
   std::vector<char> bad;
   int best = failing(bad);
   if (best == 0) return 0;
+  // A failing wall-layer cell sits on an inverted or degenerate wall quad (the surface grid):
+  // nothing above the first layer can make it valid, so the grid fails whatever is done here.
+  for (int j = 0; j + 1 < nj; ++j)
+    for (int i = 0; i + 1 < ni; ++i)
+      if (bad[static_cast<std::size_t>(i + (ni - 1) * j)]) return best;
   StructuredGrid best_grid = g;
   std::vector<char> region(g.points.size(), 0);
   // Starboard points only (j >= nh - 1); the port mirror follows.

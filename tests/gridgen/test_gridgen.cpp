@@ -271,6 +271,14 @@ TEST(VolumeRepair, UntanglesAFoldOffTheWallAndLeavesValidGridsAlone) {
       }
   for (int k = 0; k < g.nk; ++k)
     for (int i = 0; i < g.ni; ++i) EXPECT_EQ(g.point(i, nh - 1, k).y(), 0.0);
+  // A wall-layer cell inverted (a first-layer point pushed through the wall): a surface-grid
+  // defect nothing above the first layer can cure, so the grid is left as it is.
+  grid::StructuredGrid wall = valid;
+  wall.point(4, 6, 1).z() = -0.9;  // above the wall point at z = -1
+  wall.point(4, 2, 1).z() = -0.9;
+  const auto before = wall.points;
+  EXPECT_GT(grid::detail::untangle_off_wall(wall, nh, {}), 0);
+  EXPECT_EQ(wall.points, before);
 }
 
 using hullopt::test::twisted_wall_cell;
