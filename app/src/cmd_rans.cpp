@@ -31,6 +31,7 @@ struct RansOptions {
   double pressure_relaxation = 1.0;
   int freeze_eddy_viscosity = 0;
   double sst_tu = 0.01, sst_viscosity_ratio = 10.0;
+  bool implicit_symmetry = false, lagged_symmetry = false;  // neither: the model's default
 };
 
 void write_text(const fs::path& file, const std::string& text) {
@@ -69,6 +70,9 @@ void run_rans(const RansOptions& o) {
   s.sst_freestream_viscosity_ratio = o.sst_viscosity_ratio;
   s.pressure_relaxation = o.pressure_relaxation;
   s.eddy_viscosity_freeze = o.freeze_eddy_viscosity;
+  if (o.implicit_symmetry && o.lagged_symmetry)
+    throw UserError("--implicit-symmetry and --lagged-symmetry exclude each other");
+  if (o.implicit_symmetry || o.lagged_symmetry) s.implicit_symmetry = o.implicit_symmetry;
   s.reynolds = o.rn;
   s.max_iterations = o.iterations;
   s.threads = o.threads;
@@ -164,6 +168,7 @@ void run_rans(const RansOptions& o) {
   j["yplus_max"] = ws.yplus_max;
   j["wall_time_s"] = wall;
   j["threads"] = o.threads;
+  j["implicit_symmetry"] = solver->settings().implicit_symmetry.value_or(false);
   if (have_wake) {
     j["wake"] = {{"x_m", wk.x},
                  {"y_m", wk.y},
@@ -228,6 +233,11 @@ void add_rans_commands(CLI::App& app) {
                   "SST free-stream turbulence intensity Tu on inflow/far field (default 0.01)");
   cmd->add_option("--sst-viscosity-ratio", opts->sst_viscosity_ratio,
                   "SST free-stream nu_t/nu on inflow/far field (default 10)");
+  cmd->add_flag(
+      "--implicit-symmetry", opts->implicit_symmetry,
+      "symmetry faces' tangential momentum term implicit (default with sst; docs/rans.md)");
+  cmd->add_flag("--lagged-symmetry", opts->lagged_symmetry,
+                "symmetry faces' tangential momentum term lagged (default with bl and laminar)");
   cmd->add_option("-o,--output", opts->out, "output folder")->required();
   cmd->add_option("--rho", opts->rho, "density [kg/m^3] for forces in newtons (with --u0)");
   cmd->add_option("--u0", opts->u0, "model speed [m/s] for forces in newtons (with --rho)");

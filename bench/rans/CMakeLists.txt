@@ -7,3 +7,6 @@ target_link_libraries(bench_rans_plate PRIVATE hullopt::rans hullopt_warnings)
 # A hull grid written by `hullopt grid` (docs/benchmarks.md: the V parent with SST and BL).
 add_executable(bench_rans_hull bench_hull.cpp)
 target_link_libraries(bench_rans_hull PRIVATE hullopt::rans hullopt_warnings)
+# Baldwin-Lomax's F_max / F_wake / crossover per stern wall line on a hull grid (docs/rans.md).
+add_executable(bench_rans_bl_lines bench_bl_lines.cpp)
+target_link_libraries(bench_rans_bl_lines PRIVATE hullopt::rans hullopt_warnings)

@@ -257,7 +257,7 @@ struct Solver::Impl {
             // Per component, a (1 - n_q^2) u_q stands on both sides (the tangential part, zero
             // gradient): implicit_symmetry takes it off both (below), so that it is not a lagged
             // Dirichlet value.
-            if (s.implicit_symmetry)
+            if (*s.implicit_symmetry)
               for (Eigen::Index q = 0; q < 3; ++q) sym_tangential[q] += a * (1.0 - n[q] * n[q]);
             break;
           }
@@ -659,6 +659,8 @@ Solver::Solver(const grid::StructuredGrid& grid, Settings settings)
     throw SetupError("bl_relaxation must be in (0, 1]");
   if (!(settings.bl_peak_band >= 0.0 && settings.bl_peak_band < 0.5))
     throw SetupError("bl_peak_band must be in [0, 0.5)");
+  if (!(settings.bl_peak_fraction >= 0.0 && settings.bl_peak_fraction <= 0.75))
+    throw SetupError("bl_peak_fraction must be in [0, 0.75]");
   if (settings.threads < 0) throw SetupError("threads must be >= 0 (0 = all)");
   if (settings.model == TurbulenceModel::KOmegaSST) {
     if (!(settings.sst_freestream_intensity > 0.0 && settings.sst_freestream_intensity <= 0.2))
@@ -671,6 +673,8 @@ Solver::Solver(const grid::StructuredGrid& grid, Settings settings)
   }
   grid::validate_layout(grid);
   I.s = std::move(settings);
+  if (!I.s.implicit_symmetry)  // the model's default (solver.hpp)
+    I.s.implicit_symmetry = I.s.model == TurbulenceModel::KOmegaSST;
   I.nt = I.s.threads > 0 ? I.s.threads : omp_get_max_threads();
   const Vec3 freestream = I.freestream_at(Vec3::Zero());
   I.m = detail::build_mesh(grid, freestream);
@@ -833,6 +837,16 @@ Eigen::Vector3d Solver::velocity_at(const Eigen::Vector3d& x) const {
     }
   }
   return I.U[best] + I.gradU[best] * (xn - I.m.xc[best]);
+}
+
+std::vector<BaldwinLomaxLine> Solver::baldwin_lomax_lines() const {
+  const Impl& I = *impl_;
+  Settings s = I.s;
+  s.bl_relaxation = 1.0;
+  std::vector<double> nut = I.nut;
+  std::vector<BaldwinLomaxLine> out;
+  detail::baldwin_lomax(I.m, I.walls, I.U, I.gradU, s, nut, 1, &out);
+  return out;
 }
 
 WakeField Solver::nominal_wake(const WakeSpec& spec) const {

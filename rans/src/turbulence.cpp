@@ -65,6 +65,7 @@ double vorticity(const Eigen::Matrix3d& g) {
 
 struct Candidate {
   double weight = 0.0, ymax = 0.0, fmax = 0.0, fwake = 0.0;
+  int index = 0;  ///< cell of the peak along the line
 };
 
 double friction_velocity(const Mesh& m, const WallLine& L, const std::vector<Eigen::Vector3d>& U,
@@ -79,10 +80,16 @@ double friction_velocity(const Mesh& m, const WallLine& L, const std::vector<Eig
 
 void baldwin_lomax(const Mesh& m, const WallLines& lines, const std::vector<Eigen::Vector3d>& U,
                    const std::vector<Eigen::Matrix3d>& gradU, const Settings& s,
-                   std::vector<double>& nut, int threads) {
+                   std::vector<double>& nut, int threads, std::vector<BaldwinLomaxLine>* info) {
   const std::size_t nc = nut.size();
   const double nu = 1.0 / s.reynolds;
   std::vector<double> best(nc, std::numeric_limits<double>::infinity()), fresh(nc, 0.0);
+  if (info != nullptr) {
+    std::size_t total = 0;
+    for (const auto& group : lines.sides) total += group.size();
+    info->assign(total, BaldwinLomaxLine{});
+  }
+  std::size_t offset = 0;
   for (const auto& group : lines.sides) {
     const auto n = static_cast<long>(group.size());
 #pragma omp parallel num_threads(threads_for(nc, threads))
@@ -123,6 +130,8 @@ void baldwin_lomax(const Mesh& m, const WallLines& lines, const std::vector<Eige
         // hard threshold the peak of a separated near-wall layer at the stern, whose dip hovers
         // near 0.9, switched the whole line's outer nu_t on and off between iterations, and the
         // momentum residual stalled at ~1e-3 on hull grids (docs/rans.md).
+        double ftop = 0.0;
+        for (int t = 0; t <= tend; ++t) ftop = std::max(ftop, fv[static_cast<std::size_t>(t)]);
         cand.clear();
         double remaining = 1.0, fmax = 0.0;
         for (int t = 0; t <= tend && remaining > 0.0; ++t) {
@@ -156,12 +165,24 @@ void baldwin_lomax(const Mesh& m, const WallLines& lines, const std::vector<Eige
           // y+ below 1) is not the edge of a boundary layer: its weight is damped like the
           // mixing length, else the line's outer nu_t hung on the depth of a sublayer dip.
           if (!L.wake) stop *= 1.0 - std::exp(-y[ut] * utau / (nu * kAplus));
+          // A minor hump far below the line's main peak is not the edge of the boundary layer
+          // either: under the stern vortex F has one at a tenth of the main peak whose dip hovers
+          // near 0.9, and whether it ended the search decided a 7x different nu_t (a bistable
+          // choice: a larger nu_t smooths the dip away). The main peak is then the one the
+          // Degani-Schiff rule means; its own weight is unchanged (F_peak = F_top).
+          if (s.bl_peak_fraction > 0.0 && ftop > 0.0) {
+            const double lo = s.bl_peak_fraction * (2.0 / 3.0),
+                         hi = s.bl_peak_fraction * (4.0 / 3.0);
+            const double x = std::clamp((fmax / ftop - lo) / (hi - lo), 0.0, 1.0);
+            stop *= x * x * (3.0 - 2.0 * x);
+          }
           if (stop <= 0.0) continue;
           Candidate cd;
           cd.weight = remaining * stop;
           remaining *= 1.0 - stop;
           cd.ymax = y[ut];
           cd.fmax = fmax;
+          cd.index = t;
           // The peak from the parabola through the peak and its two neighbours, so y_max and
           // F_max move continuously with the flow instead of jumping from cell to cell.
           if (t > 0 && t < tend) {
@@ -190,6 +211,28 @@ void baldwin_lomax(const Mesh& m, const WallLines& lines, const std::vector<Eige
                        : std::min(cd.ymax * cd.fmax, s.bl_cwk * cd.ymax * udif * udif / cd.fmax);
           cand.push_back(cd);
         }
+        BaldwinLomaxLine* rec =
+            info != nullptr ? &(*info)[offset + static_cast<std::size_t>(l)] : nullptr;
+        if (rec != nullptr) {
+          rec->wall_cell = m.ijk(L.first);
+          rec->direction = L.dir;
+          rec->wake = L.wake;
+          rec->wall_point = L.xw;
+          rec->yplus1 = (m.xc[L.first] - L.xw).dot(L.n) * utau / nu;
+          rec->candidates = static_cast<int>(cand.size());
+          for (const Candidate& cd : cand) {
+            rec->y_max += cd.weight * cd.ymax;
+            rec->f_max += cd.weight * cd.fmax;
+            rec->f_wake += cd.weight * cd.fwake;
+            if (cd.weight > rec->peak_weight) {
+              rec->peak_weight = cd.weight;
+              rec->peak_index = cd.index;
+            }
+          }
+          rec->y_kleb = rec->y_max / kCkleb;
+          rec->y.assign(y.begin(), y.begin() + (tend + 1));
+          rec->f.assign(fv.begin(), fv.begin() + (tend + 1));
+        }
         bool outer = false;
         for (int t = 0; t < L.count; ++t) {
           const auto c = static_cast<std::size_t>(static_cast<long>(L.first) + t * L.step);
@@ -203,8 +246,16 @@ void baldwin_lomax(const Mesh& m, const WallLines& lines, const std::vector<Eige
             const double r2 = r * r;  // Klebanoff's r^6 without pow()
             outv += cd.weight * kK * kCcp * cd.fwake / (1.0 + 5.5 * (r2 * r2 * r2));
           }
-          if (!outer && (L.wake || (inner >= outv && t > 0))) outer = true;
+          if (!outer && (L.wake || (inner >= outv && t > 0))) {
+            outer = true;
+            if (rec != nullptr) {
+              rec->crossover_index = t;
+              rec->y_crossover = yy;
+              rec->nut_crossover = outv / nu;
+            }
+          }
           const double v = outer ? outv : inner;
+          if (rec != nullptr) rec->nut_max = std::max(rec->nut_max, v / nu);
           if (yy < best[c]) {
             best[c] = yy;
             fresh[c] = v;
@@ -212,6 +263,7 @@ void baldwin_lomax(const Mesh& m, const WallLines& lines, const std::vector<Eige
         }
       }
     }
+    offset += group.size();
   }
   const double w = s.bl_relaxation;
 #pragma omp parallel for num_threads(threads_for(nc, threads)) schedule(static)

@@ -30,10 +30,12 @@ struct WallLines {
 
 WallLines build_wall_lines(const Mesh& m);
 
-/// nu_t (non-dimensional, i.e. on U0 L) from the Baldwin-Lomax model; relaxed into nut.
+/// nu_t (non-dimensional, i.e. on U0 L) from the Baldwin-Lomax model; relaxed into nut. With
+/// info, one record per line (all sides in order) describes the outer-layer scales.
 void baldwin_lomax(const Mesh& m, const WallLines& lines, const std::vector<Eigen::Vector3d>& U,
                    const std::vector<Eigen::Matrix3d>& gradU, const Settings& s,
-                   std::vector<double>& nut, int threads);
+                   std::vector<double>& nut, int threads,
+                   std::vector<BaldwinLomaxLine>* info = nullptr);
 
 struct WallPoint {
   std::size_t cell = 0;

@@ -60,6 +60,20 @@ TEST(RansCli, PlateRunWritesTheResults) {
   EXPECT_NEAR(j["cf"].get<double>() / (1.328 / std::sqrt(1e5)), 1.0, 0.05);
   // The field file reads back as a grid (it carries the tags).
   EXPECT_NO_THROW(hr::read_grid_vts(dir / "out" / "fields.vts"));
+  EXPECT_FALSE(j["implicit_symmetry"].get<bool>());  // laminar's default: lagged
+
+  // --implicit-symmetry iterates the symmetry faces differently, to the same discrete solution.
+  ASSERT_EQ(run_cli((dir / "plate.vts").string() +
+                        " --rn 1e5 --model laminar --iterations 400 --threads 1 "
+                        "--implicit-symmetry -o " +
+                        (dir / "implicit").string(),
+                    &out),
+            0)
+      << out;
+  std::ifstream ji(dir / "implicit" / "forces.json");
+  const auto jim = nlohmann::json::parse(ji);
+  EXPECT_TRUE(jim["implicit_symmetry"].get<bool>());
+  EXPECT_NEAR(jim["cf"].get<double>() / j["cf"].get<double>(), 1.0, 1e-3);
 
   // k-omega SST from the command line: runs, reports the model, writes k and omega.
   const int rs =
@@ -70,6 +84,7 @@ TEST(RansCli, PlateRunWritesTheResults) {
   std::ifstream jss(dir / "sst" / "forces.json");
   const auto js2 = nlohmann::json::parse(jss);
   EXPECT_EQ(js2["model"].get<std::string>(), "sst");
+  EXPECT_TRUE(js2["implicit_symmetry"].get<bool>());           // SST's default
   EXPECT_GT(js2["cf"].get<double>(), 1.328 / std::sqrt(1e6));  // turbulent: above laminar
   std::ifstream fv(dir / "sst" / "fields.vts");
   const std::string fields((std::istreambuf_iterator<char>(fv)), std::istreambuf_iterator<char>());
@@ -108,9 +123,14 @@ TEST(RansCli, BadInputExitsTwoAndWritesNothing) {
       2)
       << out;
   EXPECT_NE(out.find("--sst-tu"), std::string::npos) << out;
+  EXPECT_EQ(run_cli((dir / "plate.vts").string() + " --implicit-symmetry --lagged-symmetry -o " +
+                        (dir / "o8").string(),
+                    &out),
+            2)
+      << out;
   std::ofstream(dir / "junk.vts")
       << "<VTKFile type=\"StructuredGrid\"><StructuredGrid WholeExtent=\"0 1 0 1 0 1\">";
   EXPECT_EQ(run_cli((dir / "junk.vts").string() + " -o " + (dir / "o5").string(), &out), 2) << out;
-  for (const char* o : {"o1", "o2", "o3", "o4", "o5", "o6", "o7"})
+  for (const char* o : {"o1", "o2", "o3", "o4", "o5", "o6", "o7", "o8"})
     EXPECT_FALSE(fs::exists(dir / o / "forces.json")) << o;
 }

@@ -140,6 +140,56 @@ TEST(RansSolver, ImplicitSymmetryReachesTheSameSolution) {
   EXPECT_LT(du, 1e-5);
 }
 
+TEST(RansSolver, BaldwinLomaxLinesDescribeTheModel) {
+  // The diagnostic per wall line on a turbulent plate: one line per wall face, one F peak (an
+  // attached boundary layer), the Klebanoff cut-off at y_max / C_Kleb, the inner/outer crossover
+  // inside the layer, and nu_t as the solver holds it; bl_peak_fraction leaves a single-peak
+  // line alone (the main peak keeps its weight), so the plate's C_F stays (the leading-edge and
+  // wake lines may have minor peaks).
+  hr::test::PlateSpec ps;
+  ps.n_up = 6;
+  ps.n_plate = 30;
+  ps.n_normal = 30;
+  ps.first_z = 1e-5;
+  const auto g = hr::test::flat_plate(ps);
+  std::array<double, 2> cf{};
+  for (int k = 0; k < 2; ++k) {
+    hr::Settings s;
+    s.reynolds = 1e6;
+    s.model = hr::TurbulenceModel::BaldwinLomax;
+    s.bl_relaxation = 1.0;
+    s.bl_peak_fraction = k == 0 ? 0.0 : 0.3;
+    hr::Solver solver(g, s);
+    solver.run(150);
+    cf[static_cast<std::size_t>(k)] = solver.forces().cf;
+    if (k == 1) continue;
+    const auto lines = solver.baldwin_lomax_lines();
+    std::size_t wall = 0;
+    const auto nut = solver.eddy_viscosity();
+    for (const auto& L : lines) {
+      if (L.wake) continue;
+      ++wall;
+      if (L.wall_point.x() < 0.2) continue;  // the leading edge is not yet a boundary layer
+      EXPECT_EQ(L.candidates, 1) << "x " << L.wall_point.x();
+      // Below 1 by the sublayer damping 1 - exp(-y+/A+) of the peak's weight (y+ ~ 100 here).
+      EXPECT_GT(L.peak_weight, 0.98);
+      EXPECT_NEAR(L.y_kleb, L.y_max / 0.3, 1e-12 * L.y_kleb);
+      EXPECT_GT(L.crossover_index, 0);
+      EXPECT_LT(L.y_crossover, L.y_kleb);
+      EXPECT_GT(L.nut_max, 10.0);  // turbulent: nu_t well above nu
+      // The line's largest nu_t is the solver's (relaxation 1: nu_t is the last evaluation;
+      // eddy_viscosity() is nu_t on U0 L, so times Rn).
+      double nmax = 0.0;
+      for (int t = 0; t < 30; ++t)
+        nmax = std::max(nmax, nut[L.wall_cell[0] + static_cast<std::size_t>(t) * 36] * 1e6);
+      EXPECT_NEAR(nmax, L.nut_max, 0.05 * L.nut_max) << "x " << L.wall_point.x();
+    }
+    EXPECT_EQ(wall, 30u);
+  }
+  std::printf("C_F %.10e (bl_peak_fraction 0), %.10e (0.3)\n", cf[0], cf[1]);
+  EXPECT_NEAR(cf[1], cf[0], 1e-3 * cf[0]);
+}
+
 TEST(RansSolver, SameThreadCountGivesIdenticalResults) {
   const auto g = channel(16);  // 12288 cells: large enough to run in parallel
   for (int threads : {1, 2}) {

@@ -13,6 +13,7 @@
 #include <filesystem>
 #include <functional>
 #include <memory>
+#include <optional>
 #include <span>
 #include <stdexcept>
 #include <string>
@@ -64,9 +65,10 @@ struct Settings {
   /// Symmetry faces' tangential momentum term implicit per component instead of a lagged value:
   /// the same discrete equations at convergence, but lines next to a symmetry plane with a strong
   /// normal coupling (the Wigley wake sheet) no longer converge at ~3 % per 100 iterations.
-  /// Off by default: with Baldwin-Lomax its other iteration path ends in a C_F 4e-4 different
-  /// (docs/rans.md, "Symmetry faces implicit").
-  bool implicit_symmetry = false;
+  /// Unset: on for k-omega SST (same answer in fewer iterations), off for Baldwin-Lomax and
+  /// laminar (BL's other iteration path ends in a C_F 4e-4 different; docs/rans.md, "Symmetry
+  /// faces implicit").
+  std::optional<bool> implicit_symmetry;
   int momentum_sweeps = 2;  ///< symmetric line Gauss-Seidel sweeps per momentum solve
   double pressure_tolerance =
       0.05;  ///< relative residual drop of the pressure correction per iteration
@@ -91,6 +93,12 @@ struct Settings {
   /// ... applied softly: a dip to r F_peak stops the search with weight 1 - smoothstep over
   /// bl_peak_drop ± bl_peak_band (0 = the hard rule), so nu_t is continuous in the flow.
   double bl_peak_band = 0.05;
+  /// ... and, if > 0, only a peak that carries a fair part of the line's largest F over the search
+  /// range may end it: weight times smoothstep of F_peak / F_top over [2/3, 4/3] of this. Keeps
+  /// the stern lines by the propeller disk off near-wall humps (F ~ 0.1 F_top, dip ~ 0.9) that
+  /// chose between a 7x different nu_t from design to design, but the towed wake along T stays
+  /// as rough and the iterations double, so off by default (docs/rans.md, "BL wake along T").
+  double bl_peak_fraction = 0.0;
 
   // k-omega SST (Menter 2003 form; docs/rans.md). Free stream on Inflow (and far-field inflow)
   // faces and as the initial field: k = 1.5 (Tu U0)^2, omega = k / (ratio nu).
@@ -162,6 +170,26 @@ struct WakeField {
   double mean_axial = 0.0;  ///< 1 - w_n: area-weighted mean u/U0 over the disk, hub excluded
 };
 
+/// Baldwin-Lomax's outer-layer scales on one wall line as the model evaluates them on the current
+/// flow (a diagnostic; lengths on L, nu_t on nu). Candidates are the peaks of F(y) that may end the
+/// F_max search (docs/rans.md); y_max, F_max and F_wake are their weighted means.
+struct BaldwinLomaxLine {
+  std::array<int, 3> wall_cell{};  ///< (i, j, k) of the line's cell on the wall
+  int direction = 0;               ///< grid direction of the line
+  bool wake = false;               ///< a symmetry-face wake line
+  Eigen::Vector3d wall_point = Eigen::Vector3d::Zero();  ///< wall face centre / L
+  double yplus1 = 0.0;                                   ///< y+ of the wall cell centre
+  int candidates = 0;
+  int peak_index = -1;  ///< cell index along the line of the heaviest candidate's peak
+  double peak_weight = 0.0;
+  double y_max = 0.0, f_max = 0.0, f_wake = 0.0;
+  double y_kleb = 0.0;       ///< y_max / C_Kleb: beyond it Klebanoff cuts the outer nu_t
+  int crossover_index = -1;  ///< first cell where the outer nu_t is taken (inner >= outer)
+  double y_crossover = 0.0, nut_crossover = 0.0;
+  double nut_max = 0.0;      ///< largest nu_t / nu on the line
+  std::vector<double> y, f;  ///< F(y) = y |Omega| (1 - exp(-y+/A+)) over the searched cells
+};
+
 struct WallStatistics {
   double yplus_mean = 0.0, yplus_max = 0.0;
   std::size_t wall_faces = 0;
@@ -180,7 +208,7 @@ class Solver {
   [[nodiscard]] std::span<const double> cell_volumes() const;              ///< [m^3]
   [[nodiscard]] std::span<const Eigen::Vector3d> cell_velocities() const;  ///< u/U0
   [[nodiscard]] std::span<const double> cell_pressures() const;            ///< p/(rho U0^2)
-  [[nodiscard]] std::span<const double> eddy_viscosity() const;            ///< nu_t Rn (nu_t / nu)
+  [[nodiscard]] std::span<const double> eddy_viscosity() const;  ///< nu_t on U0 L (x Rn: nu_t/nu)
   [[nodiscard]] const Settings& settings() const;
   /// SST only (empty otherwise): k/U0^2, omega L/U0, wall distance of the cell centres / L.
   [[nodiscard]] std::span<const double> turbulent_kinetic_energy() const;
@@ -198,6 +226,8 @@ class Solver {
   [[nodiscard]] WakeField nominal_wake(const WakeSpec& spec) const;
   /// Velocity (u/U0) at a point [m], from the nearest cell and its gradient.
   [[nodiscard]] Eigen::Vector3d velocity_at(const Eigen::Vector3d& x) const;
+  /// Baldwin-Lomax on the current flow, per wall line (any model; nothing is changed).
+  [[nodiscard]] std::vector<BaldwinLomaxLine> baldwin_lomax_lines() const;
 
   [[nodiscard]] State state() const;
   void set_state(State s);
