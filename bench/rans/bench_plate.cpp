@@ -3,7 +3,7 @@
 // with k, omega and nu_t in log-layer units (k sqrt(beta*)/u_tau^2, omega kappa sqrt(beta*)
 // y/u_tau, nu_t/(kappa u_tau y)), all 1 in the equilibrium log layer. Usage: bench_rans_plate [RN]
 // [sst|bl] [N_PLATE] [N_NORMAL] [FIRST_Z] [HEIGHT] [MAX_ITERATIONS]
-//        [PROFILE_X]
+//        [PROFILE_X] [SST_TU] [SST_VISCOSITY_RATIO]
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -40,6 +40,8 @@ int main(int argc, char** argv) {
   hr::Settings s;
   s.reynolds = re;
   s.model = model == "bl" ? hr::TurbulenceModel::BaldwinLomax : hr::TurbulenceModel::KOmegaSST;
+  if (argc > 9) s.sst_freestream_intensity = std::atof(argv[9]);
+  if (argc > 10) s.sst_freestream_viscosity_ratio = std::atof(argv[10]);
   hr::Solver solver(hr::test::flat_plate(ps), s);
   const auto t0 = std::chrono::steady_clock::now();
   const auto rep = solver.run(iterations);
