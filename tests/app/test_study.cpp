@@ -198,6 +198,10 @@ TEST(StudyPipeline, ConstraintValuesAreScaledByTheirBound) {
   const st::ConstraintSpec k{"displacement_ratio", 0.998, std::nullopt};
   EXPECT_NEAR(st::constraint_value(k, 0.998), 0.0, 1e-16);
   EXPECT_GT(st::constraint_value(k, 0.99), 0.0);
+  // On the bound up to rounding (where SLSQP ends on an active constraint): feasible, not by 6e-15
+  // infeasible; a real violation of 1e-9 stays one.
+  EXPECT_EQ(st::constraint_value(k, 0.9979999999999943), 0.0);
+  EXPECT_GT(st::constraint_value(k, 0.998 - 1e-9), 0.0);
   EXPECT_NEAR(st::constraint_value(k, 1.0), -0.002 / 0.998, 1e-15);
   const st::ConstraintSpec both{"OSA", 2.0, 10.0};
   EXPECT_NEAR(st::constraint_value(both, 12.0), 0.2, 1e-15);

@@ -580,6 +580,10 @@ double constraint_value(const ConstraintSpec& k, double q) {
   double g = -HUGE_VAL;
   if (k.min) g = std::max(g, scaled(*k.min - q, *k.min));
   if (k.max) g = std::max(g, scaled(q - *k.max, *k.max));
+  // A design on its bound is feasible: SLSQP ends on an active bound up to rounding (the S-Opt's
+  // displacement ratio 0.9979999999999943 for min 0.998, g = 5.7e-15), which must not make the
+  // optimum infeasible. 1e-12 of the bound is far below any physical tolerance.
+  if (g > 0.0 && g <= 1e-12) g = 0.0;
   return g;
 }
 
