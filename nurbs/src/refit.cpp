@@ -194,8 +194,63 @@ struct Sectioner {
   std::vector<std::vector<TrimPolygon>> trims;
   double top;
 
+  std::vector<std::array<Point3, 2>> boxes;  // of each patch's poles
+
   explicit Sectioner(const HullSurface& h, double t) : hull(h), top(t) {
-    for (const Patch& p : hull.patches) trims.push_back(trim_polygons(p));
+    for (const Patch& p : hull.patches) {
+      trims.push_back(trim_polygons(p));
+      Point3 lo = p.surface.poles.front(), hi = lo;
+      for (const Point3& q : p.surface.poles) {
+        lo = lo.cwiseMin(q);
+        hi = hi.cwiseMax(q);
+      }
+      boxes.push_back({lo, hi});
+    }
+  }
+
+  // Marching cells per knot span for patch k: 6, and on a patch holding part of an end face
+  // enough for cells of about 1e-3 Lpp. A station's level function has a kink where it crosses
+  // the edge of the end face (y = w(z)), and in a coarse cell marching squares join its branches
+  // wrongly: KCS's transom is one span, 6 cells of 0.08 m, and station 196 of the after body
+  // turned back there and ran out along the transom's lower edge (KCS 1.8e-3 -> 4.8e-4 Lpp).
+  // Finer cells on every patch upset KVLCC2's flat keel at the bow (5.9e-4 Lpp).
+  [[nodiscard]] int resolution(size_t k, const Profile& end) const {
+    const auto& [lo, hi] = boxes[k];
+    const double tol = 1e-6 * hull.lpp;
+    bool face = false;
+    for (size_t i = 0; i < end.z.size() && !face; ++i)
+      face = end.w[i] > 0.0 && end.x[i] >= lo.x() - tol && end.x[i] <= hi.x() + tol &&
+             end.z[i] >= lo.z() && end.z[i] <= hi.z() && lo.y() < end.w[i];
+    if (!face) return 6;
+    const Surface& s = hull.patches[k].surface;
+    const int spans = std::max({s.count_u - s.degree_u, s.count_v - s.degree_v, 1});
+    const double cell = 1e-3 * hull.lpp;
+    return std::clamp(static_cast<int>(std::ceil((hi - lo).norm() / (spans * cell))), 6, 64);
+  }
+
+  // A section's points with its end points moved onto the trim curve: marching squares keep a
+  // segment whose midpoint is inside the trim, so an end can lie up to a cell outside. On
+  // KCS's transom (one bilinear span) that made the end face's width w(z) a staircase of
+  // 0.082 m steps, up to 0.04 m wide of the edge, and a station ran out along a step.
+  [[nodiscard]] std::vector<Point3> trimmed_ends(size_t p, const SectionPolyline& pl) const {
+    std::vector<Point3> out = pl.points;
+    const size_t n = pl.uv.size();
+    if (trims[p].empty() || n < 2 || n != out.size()) return out;
+    const auto clip = [&](size_t end, size_t in) {
+      if (inside_trim(trims[p], pl.uv[end]) || !inside_trim(trims[p], pl.uv[in])) return;
+      // Along the chord (both ends lie on the cut, so its points do), bisected in parameters.
+      double a = 0.0, b = 1.0;
+      for (int it = 0; it < 40; ++it) {
+        const double m = 0.5 * (a + b);
+        (inside_trim(trims[p], pl.uv[in] + m * (pl.uv[end] - pl.uv[in])) ? a : b) = m;
+      }
+      out[end] = pl.points[in] + a * (pl.points[end] - pl.points[in]);
+    };
+    if (!pl.closed) {
+      clip(0, 1);
+      clip(n - 1, n - 2);
+    }
+    return out;
   }
 
   [[nodiscard]] Profile profile(bool fore, int count) const {
@@ -214,11 +269,13 @@ struct Sectioner {
       std::vector<Point3> pts;
       for (size_t p = 0; p < hull.patches.size(); ++p)
         for (const auto& pl :
-             plane_section(hull.patches[p], {{0, 0, z}, {0, 0, 1}}, 6, 1e-7, &trims[p]))
-          for (const Point3& q : pl.points) {
+             plane_section(hull.patches[p], {{0, 0, z}, {0, 0, 1}}, 6, 1e-7, &trims[p])) {
+          // x from the points as marched (ends moved onto the trim shift a skeg's end and give
+          // it a spurious width), the end face's width from the trimmed ends.
+          for (const Point3& q : pl.points)
             best = fore ? std::min(best, q.x()) : std::max(best, q.x());
-            pts.push_back(q);
-          }
+          for (const Point3& q : trimmed_ends(p, pl)) pts.push_back(q);
+        }
       if (!std::isfinite(best)) continue;
       double width = 0.0;  // of an end face in the plane x = best
       for (const Point3& q : pts)
@@ -259,8 +316,8 @@ struct Sectioner {
     };
     std::vector<Polyline> pieces;
     for (size_t k = 0; k < hull.patches.size(); ++k)
-      for (auto& pl : level_section(hull.patches[k], f, 6, 1e-6, &trims[k]))
-        for (auto& c : clip_below(pl.points, top)) pieces.push_back(std::move(c));
+      for (auto& pl : level_section(hull.patches[k], f, resolution(k, end), 1e-6, &trims[k]))
+        for (auto& c : clip_below(trimmed_ends(k, pl), top)) pieces.push_back(std::move(c));
     return chain(std::move(pieces));
   }
 };

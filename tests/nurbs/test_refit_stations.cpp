@@ -96,11 +96,19 @@ TEST(Refit, KcsBowStationsReachTheTop) {
     const double u = fore.u_min() + (fore.u_max() - fore.u_min()) * a / 400.0;
     EXPECT_GT(point(fore, u, fore.v_min()).z(), refit_top(k, layout) - 1e-3 * k.draft) << u;
   }
-  EXPECT_LT(rep.max_refit_to_original, 5e-4 * k.lpp);  // measured 1.9e-4 (9.4e-3 before)
-  // Original to refit: 1.8e-3 at the transom's top corner (x/Lpp 1.026, z 0.100 m), where one
-  // stern station stops short of the top (docs/geometry.md §7); KVLCC2's 5e-4 is not met there.
-  EXPECT_LT(rep.max_deviation, 2.5e-3 * k.lpp);
+  // The same for the after body: station 196 of 240 ended at z = 0.024 m on the transom (its
+  // transom piece ran out along the lower edge in a 0.08 m marching cell), so the edge dipped
+  // to z = 0.093 m at the transom's top corner.
+  const Surface& aft = r.patches[1].surface;
+  for (int a = 0; a <= 400; ++a) {
+    const double u = aft.u_min() + (aft.u_max() - aft.u_min()) * a / 400.0;
+    EXPECT_GT(point(aft, u, aft.v_min()).z(), refit_top(k, layout) - 1e-3 * k.draft) << u;
+  }
+  EXPECT_LT(rep.max_refit_to_original, 5e-4 * k.lpp);  // measured 2.1e-4 (9.4e-3 before)
+  // Issue 3's 5e-4 Lpp: measured 4.83e-4, at the transom's lower edge (a knuckle across the
+  // parameter lines, as on KVLCC2); 1.8e-3 at its top corner before (docs/geometry.md §7).
+  EXPECT_LT(rep.max_deviation, 5e-4 * k.lpp);
   EXPECT_LT(std::abs(rep.volume_change), 1e-3);          // measured -1.2e-5
-  EXPECT_LT(std::abs(rep.wetted_surface_change), 1e-3);  // measured +1.1e-4 (+5.7e-3 before)
+  EXPECT_LT(std::abs(rep.wetted_surface_change), 1e-3);  // measured +1.0e-4 (+5.7e-3 before)
   EXPECT_LT(std::abs(rep.lcb_change), 1e-3);
 }
