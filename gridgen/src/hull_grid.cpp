@@ -57,10 +57,15 @@ constexpr int kPolarRings = 3;         // rings next to each pole smoothed by th
 constexpr int kOuterSweeps = 200;      // Laplace sweeps evening out the outer points
 constexpr double kOuterReach = 0.15;   // marching distance (Lpp) that aims the outer points
 // Finite-volume repair of the near-wall layers (see build_once).
-constexpr int kRepairLayers = 3;        // point layers above the wall checked (cells k 0..2)
-constexpr int kRepairRounds = 8;        // raises of the thickening factor
-constexpr double kThickenStep = 1.25;   // factor per raise on a failing cell's corners
-constexpr double kMaxThicken = 4.0;     // largest local first-cell height / target
+constexpr int kRepairLayers = 3;       // point layers above the wall checked (cells k 0..2)
+constexpr int kRepairRounds = 8;       // raises of the thickening factor
+constexpr double kThickenStep = 1.25;  // factor per raise on a failing cell's corners
+constexpr double kMaxThicken = 4.0;    // largest local first-cell height / target
+// Where every wall-layer cell is positive (the pyramids fail only from thinness, which a thinner
+// target first cell, a higher Rn, makes worse: KVLCC2 coarse needs 3.8 at Rn 3.11e6, 6.0 at 4.6e6)
+// the factor may go on to these; with an inverted wall quad thickening cannot cure the grid.
+constexpr int kRepairRoundsThin = 12;
+constexpr double kMaxThickenThin = 8.0;
 constexpr double kThickenReach = 30.0;  // d_c / y1: wall distance over which it fades
 // The factor spreads over this many rings of neighbours, keeping this share of the excess per
 // ring: the first k edges of one cell must keep similar lengths (unequal ones fail it again).
@@ -302,7 +307,9 @@ HullGrid build_once(const nurbs::HullSurface& hull, const GridSettings& st, int 
     layer.lpp = L;
     layer.points.resize(static_cast<std::size_t>(ni) * nj * layer.nk);
     for (int s = 0; s < 6; ++s) layer.fill_tags(static_cast<Side>(s), Boundary::Interior);
-    for (int round = 0; round <= kRepairRounds; ++round) {
+    int rounds = kRepairRounds;
+    double max_thicken = kMaxThicken;
+    for (int round = 0; round <= rounds; ++round) {
       for (int k = 0; k < layer.nk; ++k)
         for (int j = 0; j < nj; ++j)
           for (int i = 0; i < ni; ++i) {
@@ -314,6 +321,12 @@ HullGrid build_once(const nurbs::HullSurface& hull, const GridSettings& st, int 
             layer.point(i, j, k) = p;
           }
       const std::vector<char> valid = pyramid_valid_cells(layer);
+      if (round == 0) {  // the unthickened layer: directions (and so the wall cells' signs) stay
+        const std::vector<char> pos = positive_cells(layer);
+        if (std::all_of(pos.begin(), pos.begin() + static_cast<std::ptrdiff_t>(ni - 1) * (nj - 1),
+                        [](char v) { return v != 0; }))
+          rounds = kRepairRoundsThin, max_thicken = kMaxThickenThin;
+      }
       std::vector<char> raise(nhalf, 0);
       bool any = false;
       std::size_t c = 0;
@@ -329,11 +342,11 @@ HullGrid build_once(const nurbs::HullSurface& hull, const GridSettings& st, int 
                 raise[static_cast<std::size_t>(i + di + ni * h)] = 1;
               }
           }
-      if (!any || round == kRepairRounds) break;
+      if (!any || round == rounds) break;
       // Raised on the failing corners (from what the spread gave them), then spread afresh from
       // the raised points only, so the thickened patch stays kSpreadRings wide.
       for (std::size_t n = 0; n < nhalf; ++n)
-        if (raise[n]) core[n] = std::min(kMaxThicken, std::max(core[n], thicken[n]) * kThickenStep);
+        if (raise[n]) core[n] = std::min(max_thicken, std::max(core[n], thicken[n]) * kThickenStep);
       thicken = core;
       for (int ring = 0; ring < kSpreadRings; ++ring) {
         std::vector<double> t2 = thicken;

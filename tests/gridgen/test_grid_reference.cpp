@@ -133,6 +133,25 @@ TEST(SharedHullKvlcc2, SternCapUntangledAndCoarseGridPassesTheGate) {
       grid::detail::tangled_cap_quads(raw).reflex, t.reflex, r.min_jacobian,
       g.report.negative_cells, g.report.min_jacobian, g.report.max_wall_angle_deg,
       g.report.max_wall_angle_raw_deg, g.report.max_expansion_ratio);
+  // At its benchmark condition (Rn 4.6e6, a 30 % thinner first cell) the wall cells under the
+  // twisted quads at the aperture (i 48, j 16-17) need a first-layer factor above 4 to pass the
+  // face-pyramid test; before the cap was raised to 8 they failed, which also skipped the off-wall
+  // untangling. The factor stays under its cap and the other figures as at the default Rn.
+  grid::GridSettings bench = st;
+  bench.reynolds = 4.6e6;
+  const auto gb = grid::build_hull_grid_unchecked(hull, bench);
+  EXPECT_TRUE(gb.report.passed) << (gb.report.failures.empty() ? "" : gb.report.failures.front());
+  EXPECT_EQ(gb.report.negative_cells, 0u);
+  EXPECT_EQ(gb.report.negative_pyramids, 0u);
+  EXPECT_GT(gb.report.min_jacobian, 0.0);
+  EXPECT_GT(gb.report.max_first_layer_factor, 4.0);
+  EXPECT_LT(gb.report.max_first_layer_factor, 8.0);
+  EXPECT_LE(gb.report.max_wall_angle_deg, 15.0);
+  EXPECT_NO_THROW(grid::generate_hull_grid(hull, bench));
+  std::printf(
+      "KVLCC2 coarse at Rn 4.6e6: min Jacobian %.3f, first-layer factor %.2f, max "
+      "expansion %.2f\n",
+      gb.report.min_jacobian, gb.report.max_first_layer_factor, gb.report.max_expansion_ratio);
 }
 
 INSTANTIATE_TEST_SUITE_P(KvlccAndKcs, SharedHulls,
