@@ -130,8 +130,8 @@ HullGrid build_once(const nurbs::HullSurface& hull, const GridSettings& st, int 
   const detail::HullProjector projector(hull);
   std::optional<double> x_cluster;
   if (st.propeller) x_cluster = st.propeller->x;
-  const detail::SurfaceGrid sg =
-      detail::make_surface_grid(hull, projector, ni, nh, x_cluster, cap_sweeps);
+  const detail::SurfaceGrid sg = detail::make_surface_grid(hull, projector, ni, nh, x_cluster,
+                                                           cap_sweeps, true, st.cap_layout);
 
   // Outer boundary: half spheroid; stations spread by the keel-line arc length.
   const double x_front = -st.upstream * L, x_back = L + st.downstream * L;
@@ -552,6 +552,7 @@ HullGrid build_once(const nurbs::HullSurface& hull, const GridSettings& st, int 
                 hull.name.c_str(), st.cells.i, st.cells.j, st.cells.k, st.yplus, st.reynolds, y1,
                 sg.x_bow_cap / L, sg.x_stern_cap / L);
   out.grid.description = buf;
+  out.cap_layout = sg.layout;
   return out;
 }
 
@@ -559,6 +560,19 @@ HullGrid build_once(const nurbs::HullSurface& hull, const GridSettings& st, int 
 
 HullGrid build_hull_grid_unchecked(const nurbs::HullSurface& hull, const GridSettings& st) {
   return build_once(hull, st, kCapSweeps);
+}
+
+CapLayout cap_layout(const nurbs::HullSurface& hull, const GridSettings& st) {
+  if (!(hull.lpp > 0) || hull.patches.empty() || !hull.half_body)
+    throw GridError(
+        "hull has no patches or no Lpp or is not a half body; load it in the ship frame");
+  const detail::HullProjector projector(hull);
+  std::optional<double> x_cluster;
+  if (st.propeller) x_cluster = st.propeller->x;
+  const detail::SurfaceGrid sg =
+      detail::make_surface_grid(hull, projector, st.cells.i + 1, st.cells.j / 2 + 1, x_cluster,
+                                kCapSweeps, true, st.cap_layout);
+  return sg.layout;
 }
 
 HullGrid generate_hull_grid(const nurbs::HullSurface& hull, const GridSettings& settings) {

@@ -444,6 +444,7 @@ struct Cap {
   std::vector<double> xs;   // cap sections, ordered from the pole end
   std::vector<std::vector<Polyline2>> pieces;
   Point3 pole;
+  double length = 0.0;  // pole to boundary station (Lpp)
 };
 
 }  // namespace
@@ -507,7 +508,7 @@ CapTangle tangled_cap_quads(const SurfaceGrid& g, std::vector<char>* mark) {
 
 SurfaceGrid make_surface_grid(const nurbs::HullSurface& hull, const HullProjector& projector,
                               int ni, int nh, std::optional<double> x_cluster, int cap_sweeps,
-                              bool untangle_caps) {
+                              bool untangle_caps, const std::optional<CapLayout>& layout) {
   const double L = hull.lpp;
   const double tol = 1e-3 * L;  // chaining gap: trimmed multi-patch files leave small seams
   if (ni < 8 || nh < 4)
@@ -553,9 +554,11 @@ SurfaceGrid make_surface_grid(const nurbs::HullSurface& hull, const HullProjecto
   // Caps: the shortest candidate whose boundary section is one chain and which contains every
   // section between it and the pole (the cap is then a graph over its frontal projection).
   auto make_cap = [&](bool bow) -> Cap {
-    const std::vector<double> lengths =
-        bow ? std::vector<double>{0.02, 0.03, 0.015, 0.045, 0.06, 0.08}
-            : std::vector<double>{0.05, 0.065, 0.04, 0.08, 0.1, 0.12};
+    std::vector<double> lengths = bow ? std::vector<double>{0.02, 0.03, 0.015, 0.045, 0.06, 0.08}
+                                      : std::vector<double>{0.05, 0.065, 0.04, 0.08, 0.1, 0.12};
+    // A prescribed length (a study's reference hull's) is tried first.
+    if (layout && (bow ? layout->bow_length : layout->stern_length) > 0)
+      lengths.insert(lengths.begin(), bow ? layout->bow_length : layout->stern_length);
     const double x_pole = bow ? bow_pole.x() : stern_pole.x();
     const double x_end = bow ? xmin : xmax;
     std::string why;
@@ -585,6 +588,7 @@ SurfaceGrid make_surface_grid(const nurbs::HullSurface& hull, const HullProjecto
         continue;
       }
       cap.pole = bow ? bow_pole : stern_pole;
+      cap.length = len;
       return cap;
     }
     throw GridError("hull '" + hull.name + "': cannot build the " + (bow ? "bow" : "stern") +
@@ -599,8 +603,13 @@ SurfaceGrid make_surface_grid(const nurbs::HullSurface& hull, const HullProjecto
   const int cells = ni - 1;
   int nb = std::max(3, static_cast<int>(std::lround(cells * e_bow / (e_bow + e_mid + e_stern))));
   int na = std::max(3, static_cast<int>(std::lround(cells * e_stern / (e_bow + e_mid + e_stern))));
+  if (layout && layout->bow_cells > 0) nb = std::max(3, layout->bow_cells);
+  if (layout && layout->stern_cells > 0) na = std::max(3, layout->stern_cells);
   const int nm = cells - nb - na;  // middle cells
-  if (nm < 2) throw GridError("too few stations along the ship for the caps; use more cells");
+  if (nm < 2)
+    throw GridError("too few stations along the ship for the caps (" + std::to_string(cells) +
+                    " cells, caps " + std::to_string(nb) + " + " + std::to_string(na) +
+                    "); use more cells");
 
   SurfaceGrid g;
   g.ni = ni;
@@ -609,6 +618,7 @@ SurfaceGrid make_surface_grid(const nurbs::HullSurface& hull, const HullProjecto
   g.stern_cap = na;
   g.x_bow_cap = bow.x_boundary;
   g.x_stern_cap = stern.x_boundary;
+  g.layout = {nb, na, bow.length, stern.length};
   g.points.resize(static_cast<std::size_t>(ni * nh));
   g.normals.resize(g.points.size());
   auto set = [&](int i, int h, const HullProjector::Hit& hit) {

@@ -4,6 +4,7 @@
 #include <optional>
 #include <vector>
 
+#include "hullopt/grid/hull_grid.hpp"
 #include "hullopt/nurbs/hull.hpp"
 
 namespace hullopt::grid::detail {
@@ -73,6 +74,7 @@ struct SurfaceGrid {
   std::vector<Point3> normals;     ///< unit, out of the hull (poles: along -x / +x)
   int bow_cap = 0, stern_cap = 0;  ///< stations in the polar caps
   double x_bow_cap = 0.0, x_stern_cap = 0.0;
+  CapLayout layout;  ///< the cap cells and lengths used
   [[nodiscard]] const Point3& at(int i, int h) const {
     return points[static_cast<std::size_t>(i + ni * h)];
   }
@@ -81,10 +83,12 @@ struct SurfaceGrid {
 /// ni stations, nh half-girth points; stations cluster toward x_cluster (propeller) when given.
 /// cap_sweeps: weighted Laplace sweeps of the caps in their frontal coordinates (and of the cap
 /// boundary stations on the surface). untangle_caps: the 3D untangling of cap quads with a
-/// reflex corner (off only to test that it acts only where needed).
+/// reflex corner (off only to test that it acts only where needed). layout: the caps' cells
+/// along i and lengths to use (zero entries: chosen from the hull).
 SurfaceGrid make_surface_grid(const nurbs::HullSurface& hull, const HullProjector& projector,
                               int ni, int nh, std::optional<double> x_cluster, int cap_sweeps = 12,
-                              bool untangle_caps = true);
+                              bool untangle_caps = true,
+                              const std::optional<CapLayout>& layout = std::nullopt);
 
 struct CapTangle {
   int reflex = 0;  ///< cap quads with a straight or reflex corner in 3D

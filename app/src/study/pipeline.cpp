@@ -351,12 +351,10 @@ json wake_json(const rans::WakeField& w, const rans::WakeSpec& ws) {
 }  // namespace
 #endif
 
-TowedResult towed_stage(const StudyConfig& c, const nurbs::HullSurface& hull,
-                        const nurbs::Hydrostatics& h, const fs::path& folder,
-                        const std::atomic<bool>* cancel) {
 #if defined(HULLOPT_STUDY_CFD)
-  TowedResult out;
-  auto state = std::make_shared<CfdState>();
+namespace {
+grid::GridSettings study_grid_settings(const StudyConfig& c, const nurbs::HullSurface& hull,
+                                       const nurbs::Hydrostatics& h) {
   grid::GridSettings gs;
   const auto& g = c.grid;
   gs.cells = grid::cell_counts(g.level == "coarse" ? grid::GridLevel::Coarse
@@ -376,9 +374,46 @@ TowedResult towed_stage(const StudyConfig& c, const nurbs::HullSurface& hull,
   gs.propeller = grid::PropellerDisk{
       c.propeller.x * lpp, c.propeller.z != 0 ? -c.propeller.z : -h.draft + 0.6 * diameter,
       diameter, c.propeller.hub_ratio * diameter};
+  return gs;
+}
+}  // namespace
+#endif
+
+std::optional<StudyCapLayout> study_cap_layout(const StudyConfig& c, const Parents& parents) {
+#if defined(HULLOPT_STUDY_CFD)
+  const auto ref = static_cast<std::size_t>(parents.reference);
+  try {
+    const grid::CapLayout l = grid::cap_layout(
+        parents.hulls[ref], study_grid_settings(c, parents.hulls[ref], parents.hydrostatics[ref]));
+    return StudyCapLayout{l.bow_cells, l.stern_cells, l.bow_length, l.stern_length};
+  } catch (const std::exception&) {
+    return std::nullopt;  // the reference does not grid: each design gets the generator's choice
+  }
+#else
+  (void)c, (void)parents;
+  return std::nullopt;
+#endif
+}
+
+TowedResult towed_stage(const StudyConfig& c, const nurbs::HullSurface& hull,
+                        const nurbs::Hydrostatics& h, const fs::path& folder,
+                        const std::atomic<bool>* cancel, std::optional<StudyCapLayout> cap_layout) {
+#if defined(HULLOPT_STUDY_CFD)
+  TowedResult out;
+  auto state = std::make_shared<CfdState>();
+  grid::GridSettings gs = study_grid_settings(c, hull, h);
+  if (cap_layout)
+    gs.cap_layout = grid::CapLayout{cap_layout->bow_cells, cap_layout->stern_cells,
+                                    cap_layout->bow_length, cap_layout->stern_length};
   try {
     grid::HullGrid hg = grid::generate_hull_grid(hull, gs);
-    write_file_atomic(folder / "grid.json", grid::to_json(hg.report).dump(2));
+    auto report = grid::to_json(hg.report);
+    report["cap_layout"] = {{"bow_cells", hg.cap_layout.bow_cells},
+                            {"stern_cells", hg.cap_layout.stern_cells},
+                            {"bow_length", hg.cap_layout.bow_length},
+                            {"stern_length", hg.cap_layout.stern_length},
+                            {"prescribed", gs.cap_layout.has_value()}};
+    write_file_atomic(folder / "grid.json", report.dump(2));
     state->grid = std::move(hg.grid);
   } catch (
       const std::exception& e) {  // GridError: the hull could not be gridded or failed the gate
@@ -424,7 +459,7 @@ TowedResult towed_stage(const StudyConfig& c, const nurbs::HullSurface& hull,
   rans::WakeSpec ws;
   ws.x = gs.propeller->x;
   ws.z = gs.propeller->z;
-  ws.radius = 0.5 * diameter;
+  ws.radius = 0.5 * gs.propeller->diameter;
   ws.hub_radius = 0.5 * gs.propeller->hub;
   try {
     const rans::WakeField wake = state->solver->nominal_wake(ws);
@@ -447,7 +482,7 @@ TowedResult towed_stage(const StudyConfig& c, const nurbs::HullSurface& hull,
   out.cfd = state;
   return out;
 #else
-  (void)c, (void)hull, (void)h, (void)folder, (void)cancel;
+  (void)c, (void)hull, (void)h, (void)folder, (void)cancel, (void)cap_layout;
   throw StageFailure("grid", stage_unavailable("grid")->substr(11));
 #endif
 }
@@ -620,7 +655,9 @@ void write_hull_iges(const nurbs::HullSurface& hull, const fs::path& file) {
 // ---- the pipeline --------------------------------------------------------------------------
 
 Pipeline::Pipeline(StudyConfig c, Parents p)
-    : c_(std::move(c)), p_(std::move(p)), corr_(c_.correlations), stages_(needed_stages(c_)) {}
+    : c_(std::move(c)), p_(std::move(p)), corr_(c_.correlations), stages_(needed_stages(c_)) {
+  if (needs(stages_, Stage::towed)) cap_layout_ = study_cap_layout(c_, p_);
+}
 
 EvaluationResult Pipeline::evaluate(const DesignPoint& d, const fs::path& folder,
                                     const std::atomic<bool>* cancel) const {
@@ -711,7 +748,7 @@ EvaluationResult Pipeline::evaluate(const DesignPoint& d, const fs::path& folder
     std::optional<SelfPropResult> sp;
     if (needs(stages_, Stage::towed)) {
       timed("towed", [&] {
-        towed = towed_stage(c_, hull, h, folder, cancel);
+        towed = towed_stage(c_, hull, h, folder, cancel, cap_layout_);
         r.computed.insert(towed->q.begin(), towed->q.end());
         write_file_atomic(folder / "forces.json", towed->report.dump(2));
         for (const auto& [name, field] : towed->fields)

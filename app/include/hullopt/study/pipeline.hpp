@@ -78,7 +78,7 @@ Quantities hydrostatic_quantities(const nurbs::Hydrostatics& h,
 struct CfdState;  // the design's grid and flow solver, from the towed stage to self-propulsion
 struct TowedResult {
   Quantities q;
-  nlohmann::json report;  // forces, convergence history
+  nlohmann::json report;                         // forces, convergence history
   std::map<std::string, nlohmann::json> fields;  // "surface" (C_p), "wake" (nominal wake)
   std::shared_ptr<CfdState> cfd;
 };
@@ -92,9 +92,21 @@ struct ZigzagOutput {
   std::vector<std::string> notes;
 };
 // grid + towed RANS (the grid's quality gate is part of this stage's first half).
+// The polar caps' layout of a study's grids (grid::CapLayout, kept here without gridgen's
+// headers because the grid stage is optional): cells along i and lengths (Lpp) of the two caps.
+struct StudyCapLayout {
+  int bow_cells = 0, stern_cells = 0;
+  double bow_length = 0.0, stern_length = 0.0;
+};
+// cap_layout: the layout to grid with; unset, the grid generator's own choice for this hull.
 TowedResult towed_stage(const StudyConfig& c, const nurbs::HullSurface& hull,
                         const nurbs::Hydrostatics& h, const std::filesystem::path& folder,
-                        const std::atomic<bool>* cancel = nullptr);
+                        const std::atomic<bool>* cancel = nullptr,
+                        std::optional<StudyCapLayout> cap_layout = std::nullopt);
+// The reference parent's cap layout on the study's grid: every design of a study is gridded with
+// it, so the grids share one topology and change continuously with the design (docs/grid.md).
+// Unset when the build has no CFD or the reference does not grid.
+std::optional<StudyCapLayout> study_cap_layout(const StudyConfig& c, const Parents& parents);
 SelfPropResult selfprop_stage(const StudyConfig& c, const nurbs::HullSurface& hull,
                               const nurbs::Hydrostatics& h, const TowedResult& towed,
                               const std::filesystem::path& folder);
@@ -131,6 +143,7 @@ class Pipeline {
   Parents p_;
   Correlations corr_;
   std::vector<Stage> stages_;
+  std::optional<StudyCapLayout> cap_layout_;  // the reference parent's, for every design
 };
 
 // Writes text to file through a temporary and a rename (complete or absent).

@@ -29,8 +29,22 @@ struct PropellerDisk {
   double x = 0.0, z = 0.0, diameter = 0.0, hub = 0.0;
 };
 
+/// The polar caps' share of the grid: cells along i in the bow and stern caps and the caps'
+/// lengths from their poles (Lpp). Zero entries are chosen from the hull.
+struct CapLayout {
+  int bow_cells = 0, stern_cells = 0;
+  double bow_length = 0.0, stern_length = 0.0;
+  friend bool operator==(const CapLayout&, const CapLayout&) = default;
+};
+
 struct GridSettings {
   CellCounts cells = cell_counts(GridLevel::Medium);
+  /// Unset: each cap's length is the shortest that works on this hull (from a short list) and
+  /// its share of the i cells follows the hull's proportions (rounded) — both jump as a hull
+  /// changes. A design study sets its reference parent's layout for every design, so its grids
+  /// share one topology and their stations move continuously with the hull (docs/grid.md, "One
+  /// topology per study"); a prescribed length that does not work on a hull falls back to the list.
+  std::optional<CapLayout> cap_layout;
   double yplus = 1.0;        ///< target first-cell y+ at the wall
   double reynolds = 3.11e6;  ///< Rn = U Lpp / nu (paper's model-scale point)
   // Outer boundary: a half spheroid (z <= 0) from `upstream` Lpp ahead of the FP to `downstream`
@@ -48,7 +62,12 @@ double first_cell_height(double lpp, double yplus, double reynolds);
 struct HullGrid {
   StructuredGrid grid;
   QualityReport report;
+  CapLayout cap_layout;  ///< the layout used
 };
+
+/// The cap layout generate_hull_grid uses for this hull and settings (builds the surface grid
+/// only). Throws GridError as generate_hull_grid does.
+CapLayout cap_layout(const nurbs::HullSurface& hull, const GridSettings& settings);
 
 /// Generates, checks and returns the grid. Throws GridError (naming the failed cells and why)
 /// when the hull cannot be gridded or the grid fails the quality gate: a failing grid is never
