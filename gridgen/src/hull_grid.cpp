@@ -114,7 +114,7 @@ std::vector<double> wall_distances(int cells, double y1, double total, double h_
   return d;
 }
 
-HullGrid build_once(const nurbs::HullSurface& hull, const GridSettings& st, int cap_sweeps) {
+void check_input(const nurbs::HullSurface& hull, const GridSettings& st) {
   if (!(hull.lpp > 0) || hull.patches.empty())
     throw GridError("hull has no patches or no Lpp; load it in the ship frame first");
   if (!hull.half_body)
@@ -124,14 +124,25 @@ HullGrid build_once(const nurbs::HullSurface& hull, const GridSettings& st, int 
   if (!(st.upstream > 0.3 && st.downstream > 0.3 && st.radius > 0.3))
     throw GridError(
         "outer boundary must lie at least 0.3 Lpp from the hull (upstream, downstream, radius)");
+}
+
+// The surface grid of the settings' cells, clustered at the propeller when there is one.
+detail::SurfaceGrid surface_grid(const nurbs::HullSurface& hull,
+                                 const detail::HullProjector& projector, const GridSettings& st,
+                                 int cap_sweeps) {
+  std::optional<double> x_cluster;
+  if (st.propeller) x_cluster = st.propeller->x;
+  return detail::make_surface_grid(hull, projector, st.cells.i + 1, st.cells.j / 2 + 1, x_cluster,
+                                   cap_sweeps, true, st.cap_layout);
+}
+
+HullGrid build_once(const nurbs::HullSurface& hull, const GridSettings& st, int cap_sweeps) {
+  check_input(hull, st);
   const double L = hull.lpp;
   const int ni = st.cells.i + 1, nh = st.cells.j / 2 + 1, nj = st.cells.j + 1, nk = st.cells.k + 1;
 
   const detail::HullProjector projector(hull);
-  std::optional<double> x_cluster;
-  if (st.propeller) x_cluster = st.propeller->x;
-  const detail::SurfaceGrid sg = detail::make_surface_grid(hull, projector, ni, nh, x_cluster,
-                                                           cap_sweeps, true, st.cap_layout);
+  const detail::SurfaceGrid sg = surface_grid(hull, projector, st, cap_sweeps);
 
   // Outer boundary: half spheroid; stations spread by the keel-line arc length.
   const double x_front = -st.upstream * L, x_back = L + st.downstream * L;
@@ -563,16 +574,9 @@ HullGrid build_hull_grid_unchecked(const nurbs::HullSurface& hull, const GridSet
 }
 
 CapLayout cap_layout(const nurbs::HullSurface& hull, const GridSettings& st) {
-  if (!(hull.lpp > 0) || hull.patches.empty() || !hull.half_body)
-    throw GridError(
-        "hull has no patches or no Lpp or is not a half body; load it in the ship frame");
+  check_input(hull, st);
   const detail::HullProjector projector(hull);
-  std::optional<double> x_cluster;
-  if (st.propeller) x_cluster = st.propeller->x;
-  const detail::SurfaceGrid sg =
-      detail::make_surface_grid(hull, projector, st.cells.i + 1, st.cells.j / 2 + 1, x_cluster,
-                                kCapSweeps, true, st.cap_layout);
-  return sg.layout;
+  return surface_grid(hull, projector, st, kCapSweeps).layout;
 }
 
 HullGrid generate_hull_grid(const nurbs::HullSurface& hull, const GridSettings& settings) {

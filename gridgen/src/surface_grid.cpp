@@ -556,9 +556,14 @@ SurfaceGrid make_surface_grid(const nurbs::HullSurface& hull, const HullProjecto
   auto make_cap = [&](bool bow) -> Cap {
     std::vector<double> lengths = bow ? std::vector<double>{0.02, 0.03, 0.015, 0.045, 0.06, 0.08}
                                       : std::vector<double>{0.05, 0.065, 0.04, 0.08, 0.1, 0.12};
-    // A prescribed length (a study's reference hull's) is tried first.
-    if (layout && (bow ? layout->bow_length : layout->stern_length) > 0)
-      lengths.insert(lengths.begin(), bow ? layout->bow_length : layout->stern_length);
+    // A prescribed length (a study's reference hull's) is tried first, and only once.
+    if (const double given = !layout ? 0.0
+                             : bow   ? layout->bow_length
+                                     : layout->stern_length;
+        given > 0) {
+      std::erase(lengths, given);
+      lengths.insert(lengths.begin(), given);
+    }
     const double x_pole = bow ? bow_pole.x() : stern_pole.x();
     const double x_end = bow ? xmin : xmax;
     std::string why;

@@ -40,6 +40,8 @@ void corner_measures(const StructuredGrid& g, int i, int j, int k, int hand, dou
       }
 }
 
+}  // namespace
+
 // Off-wall untangling of a grid that fails the cell or face-pyramid check: where marched lines
 // nearly follow each other (behind a propeller aperture the keel lines of the bulb end and of
 // the notch above it head along the keel edge between them once the blend turns them towards
@@ -51,8 +53,6 @@ void corner_measures(const StructuredGrid& g, int i, int j, int k, int hand, dou
 // angle unchanged); a grid without failing cells, or with a failing wall-layer cell (a surface
 // grid defect no move above the first layer can cure), is never touched. Returns the failing
 // cells.
-}  // namespace
-
 int untangle_off_wall(StructuredGrid& g, int nh, const QualityLimits& limits) {
   const int ni = g.ni, nj = g.nj, nk = g.nk;
   const int hand = handedness(g);
