@@ -1,4 +1,5 @@
-// hullopt grid …: the O-O grid around a hull, its quality report, VTS / Plot3D output.
+// hullopt grid …: the O-O grid around a hull, its quality report, VTS / Plot3D output, SVG
+// pictures.
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
@@ -11,14 +12,17 @@
 #include "hullopt/app/hull_io.hpp"
 #include "hullopt/grid/hull_grid.hpp"
 #include "hullopt/grid/openfoam.hpp"
+#include "hullopt/grid/svg.hpp"
 #include "hullopt/grid/writers.hpp"
+#include "hullopt/study/config.hpp"
 
 namespace hullopt::app {
 namespace {
 
 struct GridOptions {
-  std::string file, out, level = "medium", format, prop;
+  std::string file, out, level = "medium", format, prop, picture;
   std::optional<long> cells;
+  int picture_every = 1;
   double yplus = 1.0, reynolds = 3.11e6;
   bool report = false, json = false, fv_gate = true;
 };
@@ -89,12 +93,19 @@ void add_grid_commands(CLI::App& app) {
                   "Output format: vts | plot3d | openfoam (default from the -o extension: .xyz "
                   "plot3d, else vts; openfoam writes a simpleFoam case folder OUT)")
       ->check(CLI::IsMember({"vts", "plot3d", "openfoam"}));
+  cmd->add_option("--picture", o->picture,
+                  "Write SVG pictures into this folder: surface.svg (wall grid from the side and "
+                  "from below), cut_midship.svg and cut_propeller.svg (volume-grid cuts; the "
+                  "--prop x, else the study's default x/Lpp 0.98); written for a failing grid too");
+  cmd->add_option("--picture-every", o->picture_every,
+                  "In the pictures draw every N-th grid line (smaller files)")
+      ->check(CLI::PositiveNumber);
   cmd->add_option("-o,--output", o->out,
                   "Output grid file (.vts or .xyz), or the case folder with --format openfoam");
   cmd->callback([o, hull_opts] {
     if (o->json && !o->report) throw UserError("--json needs --report");
-    if (o->out.empty() && !o->report)
-      throw UserError("give -o GRID.vts (or --report to only check the grid)");
+    if (o->out.empty() && !o->report && o->picture.empty())
+      throw UserError("give -o GRID.vts (or --report to only check the grid, --picture DIR)");
     const LoadedHull loaded = load_hull(o->file, *hull_opts);
     grid::GridSettings s;
     try {
@@ -125,6 +136,31 @@ void add_grid_commands(CLI::App& app) {
         std::cout << j.dump(2) << '\n';
       } else {
         print_report(g.report);
+      }
+    }
+    if (!o->picture.empty()) {  // before the gate: a failing grid's pictures show where it fails
+      grid::PictureOptions pic;
+      pic.stride = o->picture_every;
+      pic.propeller = s.propeller;
+      pic.title = loaded.hull.name + " · " +
+                  (o->cells ? "--cells " + std::to_string(*o->cells) : "level " + o->level) +
+                  " · " + std::to_string(s.cells.i) + " × " + std::to_string(s.cells.j) + " × " +
+                  std::to_string(s.cells.k) + " = " + std::to_string(g.grid.cell_count()) +
+                  " cells · quality gate " + (g.report.passed ? "passed" : "FAILED");
+      // Without --prop the grid has no propeller refinement; the cut is then at the study's
+      // default disk position (study::PropellerSpec::x).
+      const double x_default = study::PropellerSpec{}.x;
+      const double x_prop = s.propeller ? s.propeller->x : x_default * g.grid.lpp;
+      const std::string what = s.propeller ? std::string("the propeller plane (--prop)")
+                                           : "the propeller plane (the study's default x/Lpp " +
+                                                 std::to_string(x_default).substr(0, 4) +
+                                                 "; no --prop, so no propeller refinement)";
+      try {
+        const auto files = grid::write_grid_pictures(g.grid, o->picture, x_prop, pic, what);
+        if (!o->json)
+          for (const auto& f : files) std::printf("wrote %s\n", f.string().c_str());
+      } catch (const grid::GridError& e) {
+        throw UserError(std::string("--picture: ") + e.what());
       }
     }
     if (!g.report.passed) {  // never write a grid that fails the gate

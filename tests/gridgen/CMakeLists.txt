@@ -1,5 +1,5 @@
-# Grid generator: quality gate, first-cell height, writers, surface grid on the NURBS.
-hullopt_test(test_gridgen SOURCES test_gridgen.cpp LIBS hullopt::gridgen LABELS gridgen)
+# Grid generator: quality gate, first-cell height, writers, surface grid on the NURBS, pictures.
+hullopt_test(test_gridgen SOURCES test_gridgen.cpp test_svg.cpp LIBS hullopt::gridgen LABELS gridgen)
 target_include_directories(test_gridgen PRIVATE ${PROJECT_SOURCE_DIR}/gridgen/src)
 hullopt_test(test_grid_cli SOURCES test_grid_cli.cpp LIBS nlohmann_json::nlohmann_json LABELS gridgen)
 add_dependencies(test_grid_cli hullopt)
