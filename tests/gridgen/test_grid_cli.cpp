@@ -5,6 +5,8 @@
 #include <array>
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
+#include <iterator>
 #include <nlohmann/json.hpp>
 #include <string>
 
@@ -49,4 +51,24 @@ TEST(GridCli, BadInputExitsTwo) {
   EXPECT_EQ(run("grid " + tanker + " --cells 10 -o /tmp/x.vts").status, 2);
   EXPECT_EQ(run("grid " + tanker + " --prop 1,2 -o /tmp/x.vts").status, 2);
   EXPECT_EQ(run("grid " + tanker).status, 2);  // neither -o nor --report
+}
+
+TEST(GridCli, PictureWritesTheThreeSvgsAndNeedsNoGridFile) {
+  const auto dir = std::filesystem::temp_directory_path() / "hullopt_cli_grid_pictures";
+  std::filesystem::remove_all(dir);
+  const CliRun r = run("grid " + tanker + " --level coarse --picture " + dir.string());
+  ASSERT_EQ(r.status, 0) << r.out;
+  for (const char* name : {"surface.svg", "cut_midship.svg", "cut_propeller.svg"}) {
+    std::ifstream in(dir / name);
+    const std::string s((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    EXPECT_EQ(s.rfind("<?xml", 0), 0u) << name;
+    EXPECT_NE(s.find("level coarse · 57 × 34 × 37 = 71706 cells"), std::string::npos) << name;
+    EXPECT_NE(s.find("</svg>"), std::string::npos) << name;
+  }
+  EXPECT_EQ(run("grid " + tanker + " --level coarse --picture /proc/no/such/folder").status, 2);
+  EXPECT_NE(
+      run("grid " + tanker + " --level coarse --picture " + dir.string() + " --picture-every 0")
+          .status,
+      0);  // CLI11's own validation exit code
+  std::filesystem::remove_all(dir);
 }
