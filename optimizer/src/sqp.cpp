@@ -194,6 +194,7 @@ SqpResult sqp(const Problem& p, const SqpOptions& opt, const BatchFn& eval) {
     throw std::invalid_argument("sqp: problem '" + p.name + "' has " + std::to_string(p.n_obj) +
                                 " objectives; SQP takes one");
   if (!(opt.fd_step > 0.0)) throw std::invalid_argument("sqp: finite-difference step must be > 0");
+  if (!(opt.xtol_abs >= 0.0)) throw std::invalid_argument("sqp: xtol_abs must be >= 0");
   if (opt.max_evaluations < 1) throw std::invalid_argument("sqp: evaluation budget must be >= 1");
   const std::size_t n = p.dim();
   Vec x = opt.x0;
@@ -218,6 +219,7 @@ SqpResult sqp(const Problem& p, const SqpOptions& opt, const BatchFn& eval) {
   if (p.n_eq > 0) o.add_equality_mconstraint(constraints<true>, &ctx, Vec(p.n_eq, 1e-8));
   o.set_ftol_rel(opt.ftol_rel);
   o.set_xtol_rel(opt.xtol_rel);
+  if (opt.xtol_abs > 0.0) o.set_xtol_abs(opt.xtol_abs);
 
   SqpResult r;
   Vec xf = x;

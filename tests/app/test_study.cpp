@@ -131,6 +131,8 @@ TEST(StudyConfig, ImpossibleValuesAreErrors) {
                   "'selfprop.load_relaxation'"));
   EXPECT_TRUE(has(error_of(two_parents() + "[selfprop]\nload_relaxation = 1.5\n"),
                   "'selfprop.load_relaxation'"));
+  EXPECT_TRUE(has(error_of(two_parents() + "[optimizer]\nxtol_abs = -0.01\n"),
+                  "'optimizer.xtol_abs': -0.01 is not allowed"));
   EXPECT_TRUE(has(error_of("[design]\nT = [0, 1]\n"), "[[parents]]"));
   EXPECT_TRUE(has(error_of("[[parents]]\nfile = \"a.igs\"\n[design]\nT = [0, 1]\n"),
                   "blending needs two parents"));
@@ -150,6 +152,12 @@ TEST(StudyConfig, ResultDefiningJsonIgnoresWorkers) {
   EXPECT_EQ(e.selfprop.load_relaxation, 0.5);
   EXPECT_EQ(st::result_defining_json(a), st::result_defining_json(d));
   EXPECT_NE(st::result_defining_json(a), st::result_defining_json(e));
+  // The same for the SQP's absolute step tolerance.
+  const auto f = st::parse_study(two_parents() + "[optimizer]\nxtol_abs = 0.0\n", kFile);
+  const auto g = st::parse_study(two_parents() + "[optimizer]\nxtol_abs = 0.01\n", kFile);
+  EXPECT_EQ(g.optimizer.xtol_abs, 0.01);
+  EXPECT_EQ(st::result_defining_json(a), st::result_defining_json(f));
+  EXPECT_NE(st::result_defining_json(a), st::result_defining_json(g));
 }
 
 // Least squares worked by hand: points (0, 0), (1, 1), (2, 1): c̄ = 1, m̄ = 2/3, Σ(c − c̄)² = 2,

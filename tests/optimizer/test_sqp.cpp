@@ -133,3 +133,20 @@ TEST(Sqp, ForwardDifferencesAlsoConvergeWithHalfTheStencil) {
   EXPECT_NEAR(rc.x[0], 1.0, 1e-3) << rc.stop_reason;
   EXPECT_NEAR(rc.x[1], 1.0, 1e-3);
 }
+
+TEST(Sqp, AbsoluteStepToleranceStopsACreepingIterateEarlier) {
+  const auto p = make_test_problem("rosenbrock", 2);
+  Counting full{p, {}};
+  const auto r_full = sqp(p, SqpOptions{}, full.fn());
+  SqpOptions o;
+  o.xtol_abs = 1e-3;
+  Counting early{p, {}};
+  const auto r = sqp(p, o, early.fn());
+  EXPECT_EQ(r.stop_reason, "xtol reached");
+  EXPECT_LT(r.evaluations, r_full.evaluations);
+  // A step under 1e-3 in both variables near a superlinearly converging optimum: x is close.
+  EXPECT_NEAR(r.x[0], 1.0, 1e-2);
+  EXPECT_NEAR(r.x[1], 1.0, 2e-2);
+  o.xtol_abs = -1.0;
+  EXPECT_THROW(sqp(p, o, early.fn()), std::invalid_argument);
+}

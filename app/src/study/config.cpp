@@ -466,6 +466,7 @@ StudyConfig parse_study(const std::string& text, const fs::path& file) {
     s.numbers("x0", o.x0);
     s.number("fd_step", o.fd_step, 0.0, 0.5, true);
     s.text("fd_scheme", o.fd_scheme, {"central", "forward"});
+    s.number("xtol_abs", o.xtol_abs, 0.0);
     s.integer("max_evaluations", o.max_evaluations, 1, 100000000);
     s.integer("workers", o.workers, 1, 4096);
     s.boolean("mpi", o.mpi);
@@ -618,6 +619,8 @@ std::string result_defining_json(const StudyConfig& c) {
                     {"on_failure", o.on_failure},
                     {"evaluate_parents", o.evaluate_parents},
                     {"gate_infeasible", o.gate_infeasible}};
+  // Only when set, so that existing studies keep their stored configuration.
+  if (o.xtol_abs > 0.0) j["optimizer"]["xtol_abs"] = o.xtol_abs;
   return j.dump();
 }
 

@@ -476,6 +476,7 @@ json run_study(const fs::path& study_file, const RunOptions& o) {
     so.scheme =
         c.optimizer.fd_scheme == "forward" ? opt::FdScheme::forward : opt::FdScheme::central;
     so.max_evaluations = c.optimizer.max_evaluations;
+    so.xtol_abs = c.optimizer.xtol_abs;
     if (!c.optimizer.x0.empty()) so.x0 = c.optimizer.x0;
     const auto r = opt::sqp(p, so, batch);
     summary["best"] = {

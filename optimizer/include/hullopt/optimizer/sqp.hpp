@@ -19,6 +19,9 @@ struct SqpOptions {
   double fd_step = 1e-6;  // relative step: h_i = fd_step * max(1, |x_i|)
   double ftol_rel = 1e-12;
   double xtol_rel = 1e-10;
+  // Absolute step tolerance in every variable's own units (0: off). xtol_rel alone never stops an
+  // iterate that creeps along a variable near 0, where each step still costs a whole stencil.
+  double xtol_abs = 0.0;
   long max_evaluations = 2000;  // designs requested, stencils included
 };
 
