@@ -126,7 +126,7 @@ struct OptimizerSpec {
   std::vector<double> x0;       // sqp start (free variables); empty: centre of the bounds
   double fd_step = 1e-3;        // sqp relative finite-difference step
   std::string fd_scheme = "central";
-  double xtol_abs = 0.0;  // sqp: stop when a step moves every variable by less (0: off)
+  double xtol_abs = 0.0;       // sqp: stop when a step moves every variable by less (0: off)
   long max_evaluations = 200;  // sqp
   int workers = 1;
   bool mpi = false;
