@@ -219,6 +219,57 @@ bool HullProjector::newton_lift(double y, double z, int patch, double& u, double
   return f <= 1e3 * tol;
 }
 
+bool HullProjector::newton_plane(const Point3& q, const Point3& n, int patch, double& u,
+                                 double& v) const {
+  // As newton_constrained with one constraint, for any plane through the x axis: S · n = 0 and
+  // (S - q) · t = 0, t the tangent of the curve hull ∩ plane.
+  const auto& s = hull_->patches[static_cast<std::size_t>(patch)].surface;
+  for (int it = 0; it < 60; ++it) {
+    const auto d = nurbs::derivatives(s, u, v, 1);
+    Point3 t = n.cross(d.su.cross(d.sv));
+    if (t.norm() < 1e-300) return false;
+    t.normalize();
+    const double f0 = d.s.dot(n), f1 = (d.s - q).dot(t);
+    const double a = d.su.dot(n), b = d.sv.dot(n), c = d.su.dot(t), e = d.sv.dot(t);
+    const double det = a * e - b * c;
+    if (!(std::abs(det) > 1e-300)) return false;
+    const double du = -(e * f0 - b * f1) / det, dv = -(a * f1 - c * f0) / det;
+    const double nu = std::clamp(u + du, s.u_min(), s.u_max()),
+                 nv = std::clamp(v + dv, s.v_min(), s.v_max());
+    const double step = std::abs(nu - u) + std::abs(nv - v);
+    u = nu;
+    v = nv;
+    if (step < 1e-15 * (1.0 + std::abs(u) + std::abs(v))) break;
+  }
+  const Point3 p = nurbs::point(s, u, v);
+  return std::abs(p.dot(n)) < 1e-9 * std::max(1.0, hull_->lpp);
+}
+
+std::optional<HullProjector::Hit> HullProjector::project_plane(const Point3& q, const Point3& n,
+                                                               double reach,
+                                                               const Hit* start) const {
+  auto solve = [&](int patch, double u, double v) -> std::optional<Hit> {
+    (void)newton(q, patch, u, v);
+    if (!newton_plane(q, n, patch, u, v)) return std::nullopt;
+    const auto& p = hull_->patches[static_cast<std::size_t>(patch)];
+    if (p.trimmed() && !nurbs::inside_trim(trims_[static_cast<std::size_t>(patch)], {u, v}))
+      return std::nullopt;
+    const Point3 pt = nurbs::point(p.surface, u, v);
+    if ((pt - q).norm() > reach) return std::nullopt;
+    return Hit{pt, normal(patch, u, v), patch, u, v};
+  };
+  if (start && start->patch >= 0)
+    if (auto h = solve(start->patch, start->u, start->v)) return h;
+  std::optional<Hit> best;
+  const auto order = nearest_samples(q);
+  for (std::size_t c = 0; c < order.size() && c < 5; ++c) {
+    const Sample& smp = samples_[static_cast<std::size_t>(order[c])];
+    auto h = solve(smp.patch, smp.u, smp.v);
+    if (h && (!best || (h->point - q).norm() < (best->point - q).norm())) best = h;
+  }
+  return best;
+}
+
 std::optional<HullProjector::Hit> HullProjector::lift(double y, double z, double x_guess,
                                                       const Hit* start) const {
   auto accept = [&](int patch, double u, double v) -> std::optional<Hit> {
@@ -457,10 +508,12 @@ namespace {
 // to -0.17) and then runs until no corner is poor.
 constexpr double kMinCapCorner = 0.15;
 constexpr int kUntangleSweeps = 60;
+// Sweeps of the surface-ray cap's stations along their rays.
+constexpr int kRaySlideSweeps = 40;
 }  // namespace
 
 // The middle stations need not be filled yet (one-sided normals at the cap boundary stations).
-CapTangle tangled_cap_quads(const SurfaceGrid& g, std::vector<char>* mark) {
+CapTangle tangled_cap_quads(const SurfaceGrid& g, std::vector<char>* mark, int caps) {
   const int ni = g.ni, nh = g.nh;
   // The grid's own normal at a point (central differences, keel mirrored): the NURBS normals of
   // a shipyard file need not agree in sign between its patches.
@@ -487,8 +540,10 @@ CapTangle tangled_cap_quads(const SurfaceGrid& g, std::vector<char>* mark) {
                      sign * corner(i, h + 1, i, h, i + 1, h + 1)});
   };
   std::vector<int> rows;
-  for (int i = 1; i + 1 <= g.bow_cap; ++i) rows.push_back(i);
-  for (int i = ni - 1 - g.stern_cap; i + 2 < ni; ++i) rows.push_back(i);
+  if (caps & 1)
+    for (int i = 1; i + 1 <= g.bow_cap; ++i) rows.push_back(i);
+  if (caps & 2)
+    for (int i = ni - 1 - g.stern_cap; i + 2 < ni; ++i) rows.push_back(i);
   // With the grid's own normal (d/dh x d/di) a valid corner is negative.
   const double sign = -1.0;
   CapTangle n;
@@ -508,7 +563,8 @@ CapTangle tangled_cap_quads(const SurfaceGrid& g, std::vector<char>* mark) {
 
 SurfaceGrid make_surface_grid(const nurbs::HullSurface& hull, const HullProjector& projector,
                               int ni, int nh, std::optional<double> x_cluster, int cap_sweeps,
-                              bool untangle_caps, const std::optional<CapLayout>& layout) {
+                              bool untangle_caps, const std::optional<CapLayout>& layout,
+                              CapRays cap_rays) {
   const double L = hull.lpp;
   const double tol = 1e-3 * L;  // chaining gap: trimmed multi-patch files leave small seams
   if (ni < 8 || nh < 4)
@@ -806,7 +862,7 @@ SurfaceGrid make_surface_grid(const nurbs::HullSurface& hull, const HullProjecto
   // them get surface Laplace sweeps in 3D, re-projected by Newton on the point's own patch (a
   // lift along x turns a small frontal step into a large x step on such a surface, and a global
   // closest point jumps across the aperture). Keel and waterline rows stay.
-  auto untangle = [&] {
+  auto untangle = [&]() -> bool {
     std::vector<char> mark(g.points.size(), 0);
     const auto points0 = g.points, normals0 = g.normals;
     const auto hits0 = hits;
@@ -817,11 +873,11 @@ SurfaceGrid make_surface_grid(const nurbs::HullSurface& hull, const HullProjecto
       // Started only by a reflex corner; then on until no corner is poor. Kept only when no
       // corner is left reflex (KCS's bow cap and KVLCC2's at medium size are not cured this
       // way and stay as they were).
-      if ((sweep == 0 && t.reflex == 0) || t.poor == 0) return;
+      if ((sweep == 0 && t.reflex == 0) || t.poor == 0) return true;
       if (sweep == kUntangleSweeps) {
-        if (t.reflex == 0) return;
+        if (t.reflex == 0) return true;
         g.points = points0, g.normals = normals0, hits = hits0, front = front0;
-        return;
+        return false;
       }
       for (int pass = 0; pass < 2; ++pass) {
         const auto [i0, i1] = cap_rows(pass);
@@ -840,6 +896,7 @@ SurfaceGrid make_surface_grid(const nurbs::HullSurface& hull, const HullProjecto
           }
       }
     }
+    return true;
   };
   // Rays and girths evened out in turn (3D arc length), then the weighted Laplace and the girths
   // once more.
@@ -849,7 +906,202 @@ SurfaceGrid make_surface_grid(const nurbs::HullSurface& hull, const HullProjecto
   }
   laplace(cap_sweeps);
   even_girths();
-  if (untangle_caps) untangle();
+  // Surface rays (CapRays; meant for a cap that the frontal lift leaves with reflex quads after
+  // the untangling: KCS's bow, where the bulb lies ahead of and below the pole, so that the profile
+  // x(z) is double-valued and no (y, z) grid lifted along x is one-to-one). Each ray is traced on
+  // the hull in the half-plane through the x axis and its boundary point (the frontal ray
+  // itself), from the pole to the boundary station, and the cap stations are put at equal
+  // fractions of its 3D arc length instead of its frontal radius. Rays lie in distinct
+  // half-planes and each is parametrised monotonically, so the cap cannot fold over itself.
+  auto surface_rays = [&](const Cap& cap, bool is_bow) -> bool {
+    const int n = is_bow ? nb : na;
+    const int ib = is_bow ? nb : ni - 1 - na;
+    const double ds = 5e-4 * L;  // tracing step
+    // Ray h: the half-plane through the x axis and its boundary point (direction er in (y, z),
+    // normal pn). The keel and waterline rays lie on the centreplane and the waterplane: the
+    // constrained projections of those rows first (tolerant of a trim edge on the profile).
+    auto direction = [&](int h) {
+      return Point3(Point3(0.0, g.at(ib, h).y(), g.at(ib, h).z()).normalized());
+    };
+    auto trace = [&](int h, const Point3& q,
+                     const HullProjector::Hit& near) -> std::optional<HullProjector::Hit> {
+      const Point3 er = direction(h), pn(0.0, -er.z(), er.y());
+      std::optional<HullProjector::Hit> hit;
+      if (h == 0 || h == nh - 1) {
+        hit = projector.project_constrained(q, h == 0, h == nh - 1);
+        if ((hit->point - q).norm() > 3.0 * ds) hit.reset();
+      }
+      if (!hit) hit = projector.project_plane(q, pn, 3.0 * ds, &near);
+      if (hit && h == 0) hit->point.y() = 0.0;
+      if (hit && h == nh - 1) hit->point.z() = 0.0;
+      return hit;
+    };
+    std::vector<std::vector<HullProjector::Hit>> rows(static_cast<std::size_t>(nh)),
+        rays_h(static_cast<std::size_t>(nh));
+    std::vector<std::vector<double>> arcs(static_cast<std::size_t>(nh)), ts(arcs.size());
+    std::vector<char> gaps(arcs.size(), 0);
+    for (int h = 0; h < nh; ++h) {
+      const Point3 b = g.at(ib, h), er = direction(h), pn(0.0, -er.z(), er.y());
+      const auto first = trace(h, cap.pole, HullProjector::Hit{});
+      // The pole itself (its hit only seeds the next Newton solve).
+      std::vector<HullProjector::Hit> ray{first ? *first : projector.project(cap.pole)};
+      ray.front().point = cap.pole;
+      Point3 dir = er;  // outward from the axis
+      bool ended = false, gap = false;
+      for (int step = 0; step < 8000 && !ended; ++step) {
+        const auto& last = ray.back();
+        Point3 t = pn.cross(last.normal);
+        if (t.norm() > 0.3) {
+          t.normalize();
+          if (t.dot(dir) < 0) t = -t;
+        } else {
+          t = dir;
+        }
+        std::optional<HullProjector::Hit> hit;
+        for (double f = 1.0; f > 0.03 && !hit; f *= 0.5)
+          hit = trace(h, last.point + f * ds * t, last);
+        if (!hit && h == 0 && (b - last.point).norm() < 0.05 * L) {
+          // The profile ends short of the boundary keel point (a keel plate missing from the
+          // trimmed faces: the boundary section's chain closes that gap in its plane too):
+          // straight on to it, each point put on the hull as the frontal cap's keel points are.
+          const Point3 c =
+              last.point + std::min(ds, (b - last.point).norm()) * (b - last.point).normalized();
+          HullProjector::Hit hc = last;
+          hc.point = c;
+          ended = (c - b).norm() < 1e-12 * L;
+          if (ended) hc.point = b;
+          ray.push_back(hc);
+          gap = true;
+          continue;
+        }
+        if (!hit || hit->point.dot(er) < -1e-9 * L || hit->point.z() > 1e-9 * L) return false;
+        const Point3 d = hit->point - last.point;
+        if (d.norm() < 0.005 * ds ||
+            (ray.size() > 64 && (hit->point - ray[ray.size() - 64].point).norm() < 4.0 * ds))
+          return false;  // stalled (an edge of the profile)
+        dir = d.normalized();
+        const bool past =
+            is_bow ? hit->point.x() >= cap.x_boundary : hit->point.x() <= cap.x_boundary;
+        if (past) {
+          const double a = (cap.x_boundary - last.point.x()) / (hit->point.x() - last.point.x());
+          const Point3 c = last.point + a * d;
+          if ((c - b).norm() > 4.0 * ds) return false;  // crossed the boundary elsewhere
+          hit->point = b;
+          ended = true;
+        }
+        ray.push_back(*hit);
+      }
+      if (!ended) return false;
+      std::vector<double> arc(ray.size(), 0.0);
+      for (std::size_t k = 1; k < ray.size(); ++k)
+        arc[k] = arc[k - 1] + (ray[k].point - ray[k - 1].point).norm();
+      ts[static_cast<std::size_t>(h)].resize(static_cast<std::size_t>(n + 1));
+      for (int q = 0; q <= n; ++q)
+        ts[static_cast<std::size_t>(h)][static_cast<std::size_t>(q)] = arc.back() * q / n;
+      rays_h[static_cast<std::size_t>(h)] = std::move(ray);
+      arcs[static_cast<std::size_t>(h)] = std::move(arc);
+      gaps[static_cast<std::size_t>(h)] = gap;
+    }
+    // The point at arc length t of ray h (polyline), and the arc length of the point of ray h
+    // nearest to p between arc lengths lo and hi.
+    auto at_arc = [&](int h, double t, std::size_t* segp = nullptr) {
+      const auto& ray = rays_h[static_cast<std::size_t>(h)];
+      const auto& arc = arcs[static_cast<std::size_t>(h)];
+      const std::size_t seg = std::clamp<std::size_t>(
+          static_cast<std::size_t>(std::upper_bound(arc.begin(), arc.end(), t) - arc.begin()), 1,
+          arc.size() - 1);
+      if (segp) *segp = seg;
+      const double len = arc[seg] - arc[seg - 1];
+      const double a = len > 0 ? std::clamp((t - arc[seg - 1]) / len, 0.0, 1.0) : 0.0;
+      return Point3(ray[seg - 1].point + a * (ray[seg].point - ray[seg - 1].point));
+    };
+    auto nearest_arc = [&](int h, const Point3& p, double lo, double hi) {
+      const auto& ray = rays_h[static_cast<std::size_t>(h)];
+      const auto& arc = arcs[static_cast<std::size_t>(h)];
+      double best = std::numeric_limits<double>::infinity(), tb = 0.5 * (lo + hi);
+      for (std::size_t k = 1; k < ray.size(); ++k) {
+        if (arc[k] < lo || arc[k - 1] > hi) continue;
+        const Point3 ab = ray[k].point - ray[k - 1].point;
+        const double l2 = ab.squaredNorm();
+        const double a = l2 > 0 ? std::clamp((p - ray[k - 1].point).dot(ab) / l2, 0.0, 1.0) : 0.0;
+        const double d = (ray[k - 1].point + a * ab - p).squaredNorm();
+        if (d < best) best = d, tb = std::clamp(arc[k - 1] + a * (arc[k] - arc[k - 1]), lo, hi);
+      }
+      return tb;
+    };
+    // Stations slide along their rays (3D Laplace, each point kept on its own ray between its
+    // ray neighbours): evens out the rings where neighbouring rays differ much in length (one
+    // runs round the bulb, the next past it). Rays and their order stay, so the cap stays
+    // one-to-one.
+    auto ring_point = [&](int h, int q) {
+      return at_arc(h, ts[static_cast<std::size_t>(h)][static_cast<std::size_t>(q)]);
+    };
+    for (int sweep = 0; sweep < kRaySlideSweeps; ++sweep)
+      for (int q = 1; q < n; ++q)
+        for (int h = 0; h < nh; ++h) {
+          auto& t = ts[static_cast<std::size_t>(h)];
+          Point3 sum = ring_point(h, q - 1) + ring_point(h, q + 1);
+          int cnt = 2;
+          if (h > 0) sum += ring_point(h - 1, q), ++cnt;
+          if (h + 1 < nh) sum += ring_point(h + 1, q), ++cnt;
+          if (h == 0) {
+            Point3 m = ring_point(1, q);
+            m.y() = -m.y();
+            sum += m, ++cnt;
+          }
+          const Point3 avg = sum / cnt;
+          const double qsp =
+              0.25 * (t[static_cast<std::size_t>(q + 1)] - t[static_cast<std::size_t>(q - 1)]);
+          const double lo = t[static_cast<std::size_t>(q - 1)] + 0.3 * qsp,
+                       hi = t[static_cast<std::size_t>(q + 1)] - 0.3 * qsp;
+          const double tn = nearest_arc(h, avg, lo, hi);
+          double& tq = t[static_cast<std::size_t>(q)];
+          tq = std::clamp(tq + 0.5 * (tn - tq), lo, hi);
+        }
+    for (int h = 0; h < nh; ++h) {
+      const bool gap = gaps[static_cast<std::size_t>(h)];
+      const auto& ray = rays_h[static_cast<std::size_t>(h)];
+      for (int q = 1; q < n; ++q) {
+        std::size_t seg = 1;
+        const Point3 pt =
+            at_arc(h, ts[static_cast<std::size_t>(h)][static_cast<std::size_t>(q)], &seg);
+        auto hit = trace(h, pt, ray[seg - 1]);
+        if (!hit && gap) {
+          HullProjector::Hit hk = projector.project_constrained(pt, true, false);
+          if (std::abs(hk.point.x() - pt.x()) > 1e-4 * L || (hk.point - pt).norm() > tol)
+            hk.point = pt;  // as put_section: the point of the closed keel gap itself
+          hk.point.y() = 0.0;
+          hit = hk;
+        }
+        if (!hit) return false;
+        rows[static_cast<std::size_t>(h)].push_back(*hit);
+      }
+    }
+    for (int h = 0; h < nh; ++h)
+      for (int q = 1; q < n; ++q) {
+        const int i = is_bow ? q : ni - 1 - q;
+        const auto& hit = rows[static_cast<std::size_t>(h)][static_cast<std::size_t>(q - 1)];
+        hits[static_cast<std::size_t>(i + ni * h)] = hit;
+        set(i, h, hit);
+        front[static_cast<std::size_t>(i + ni * h)] = Point2(hit.point.y(), hit.point.z());
+      }
+    return true;
+  };
+  const bool frontal_ok = !untangle_caps || untangle();
+  if (cap_rays == CapRays::Always || (cap_rays == CapRays::WhereFrontalFails && !frontal_ok))
+    for (int c = 0; c < 2; ++c) {
+      const int mask = c == 0 ? 1 : 2;
+      const int before = tangled_cap_quads(g, nullptr, mask).reflex;
+      if (before == 0 && cap_rays != CapRays::Always) continue;
+      const auto points0 = g.points, normals0 = g.normals;
+      const auto hits0 = hits;
+      const auto front0 = front;
+      const bool traced = surface_rays(c == 0 ? bow : stern, c == 0);
+      if (traced) (void)untangle();
+      if (!traced ||
+          (cap_rays != CapRays::Always && tangled_cap_quads(g, nullptr, mask).reflex >= before))
+        g.points = points0, g.normals = normals0, hits = hits0, front = front0;
+    }
   // Middle stations. Their end spacing is the geometric mean of the smallest and the largest
   // 3D spacing of the cap's last two stations over the girth, so the i expansion ratio at the
   // cap boundary is as small on the short lines (the waterline at a blunt stem) as on the long

@@ -36,6 +36,11 @@ class HullProjector {
   /// profile edge). `start` (a previous hit) is tried first. Empty when no Newton solve converges.
   [[nodiscard]] std::optional<Hit> lift(double y, double z, double x_guess,
                                         const Hit* start = nullptr) const;
+  /// Closest point to q on the curve hull ∩ {p · n = 0} (n unit, a plane through the origin of
+  /// (y, z), i.e. containing the x axis), Newton from `start` first, then from the nearest
+  /// samples; only solutions within `reach` of q count. Empty when none converges.
+  [[nodiscard]] std::optional<Hit> project_plane(const Point3& q, const Point3& n, double reach,
+                                                 const Hit* start = nullptr) const;
 
  private:
   const nurbs::HullSurface* hull_;
@@ -47,6 +52,8 @@ class HullProjector {
   };
   std::vector<Sample> samples_;
   [[nodiscard]] bool newton(const Point3& q, int patch, double& u, double& v) const;
+  [[nodiscard]] bool newton_plane(const Point3& q, const Point3& n, int patch, double& u,
+                                  double& v) const;
   [[nodiscard]] bool newton_lift(double y, double z, int patch, double& u, double& v) const;
   [[nodiscard]] bool newton_constrained(const Point3& q, int patch, double& u, double& v, bool y0,
                                         bool z0) const;
@@ -80,6 +87,17 @@ struct SurfaceGrid {
   }
 };
 
+/// Where a polar cap is laid out by surface rays (each traced on the hull in the half-plane
+/// through the x axis and its boundary point, the stations at fractions of its 3D arc length and
+/// then slid along it by a 3D Laplace) instead of the frontal (y, z) grid lifted along x. Off
+/// by default: on KCS's bow it leaves fewer reflex cap quads (20 -> 5) and non-positive cells
+/// (1914 -> 1674) but more failing face pyramids (1978 -> 2746), docs/grid.md.
+enum class CapRays {
+  Off,
+  WhereFrontalFails,  ///< a cap left with reflex quads by the untangling, if it has fewer then
+  Always,             ///< every cap that traces (tests)
+};
+
 /// ni stations, nh half-girth points; stations cluster toward x_cluster (propeller) when given.
 /// cap_sweeps: weighted Laplace sweeps of the caps in their frontal coordinates (and of the cap
 /// boundary stations on the surface). untangle_caps: the 3D untangling of cap quads with a
@@ -88,7 +106,8 @@ struct SurfaceGrid {
 SurfaceGrid make_surface_grid(const nurbs::HullSurface& hull, const HullProjector& projector,
                               int ni, int nh, std::optional<double> x_cluster, int cap_sweeps = 12,
                               bool untangle_caps = true,
-                              const std::optional<CapLayout>& layout = std::nullopt);
+                              const std::optional<CapLayout>& layout = std::nullopt,
+                              CapRays cap_rays = CapRays::Off);
 
 struct CapTangle {
   int reflex = 0;  ///< cap quads with a straight or reflex corner in 3D
@@ -96,7 +115,7 @@ struct CapTangle {
 };
 /// Quads of the polar caps (pole ring to cap boundary station) whose corners are reflex or poor,
 /// each corner's sine taken against the grid's own normal; `mark` (size ni * nh), when given,
-/// gets the corners of every poor quad and one ring around them.
-CapTangle tangled_cap_quads(const SurfaceGrid& g, std::vector<char>* mark = nullptr);
+/// gets the corners of every poor quad and one ring around them. caps: 1 bow, 2 stern, 3 both.
+CapTangle tangled_cap_quads(const SurfaceGrid& g, std::vector<char>* mark = nullptr, int caps = 3);
 
 }  // namespace hullopt::grid::detail

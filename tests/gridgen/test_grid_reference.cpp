@@ -61,6 +61,53 @@ TEST_P(SharedHulls, EveryStationChainsAndTheCoarseGridIsBuilt) {
       g.report.min_jacobian, g.report.max_wall_angle_deg);
 }
 
+// KCS's bow cap: the bulb lies ahead of and below the pole, the profile x(z) is double-valued and
+// the frontal cap lifted along x keeps reflex quads after the untangling (restored). Laid out by
+// surface rays (CapRays::WhereFrontalFails, off by default) it keeps fewer, every point on the
+// NURBS; the whole grid still fails the gate (docs/grid.md, "Known failures").
+TEST(SharedHullKcs, SurfaceRayBowCapHasFewerReflexQuadsThanTheFrontalCap) {
+  const auto path = std::filesystem::path(HULLOPT_SHARED_DIR) / "reference/hulls/kcs/ship_kcs.igs";
+  if (!std::filesystem::exists(path))
+    GTEST_SKIP() << path << " not found: the shared reference hulls are not checked out";
+  auto model = iges::read_iges(path);
+  nurbs::FrameOptions f;
+  f.draft = 0.3418;
+  nurbs::FrameReport fr;
+  const auto hull = nurbs::to_ship_frame(std::move(model.patches), f, fr);
+  const auto counts = grid::cell_counts(grid::GridLevel::Coarse);
+  const int ni = counts.i + 1, nh = counts.j / 2 + 1;
+  const grid::detail::HullProjector projector(hull);
+  const auto frontal = grid::detail::make_surface_grid(hull, projector, ni, nh, std::nullopt);
+  const auto rays =
+      grid::detail::make_surface_grid(hull, projector, ni, nh, std::nullopt, 12, true, std::nullopt,
+                                      grid::detail::CapRays::WhereFrontalFails);
+  const int before = grid::detail::tangled_cap_quads(frontal, nullptr, 1).reflex;
+  const int after = grid::detail::tangled_cap_quads(rays, nullptr, 1).reflex;
+  EXPECT_GT(before, 0) << "the frontal bow cap is no longer tangled";
+  EXPECT_LT(after, before);
+  const double L = hull.lpp;
+  for (int i = 1; i < rays.bow_cap; ++i)
+    for (int h = 0; h < nh; ++h) {
+      const auto& p = rays.at(i, h);
+      if (h == 0) {
+        EXPECT_EQ(p.y(), 0.0);
+        continue;  // a keel point over the keel-plate gap is the closed section's, as before
+      }
+      double d = std::numeric_limits<double>::infinity();
+      for (const auto& patch : hull.patches)
+        d = std::min(d, nurbs::project(patch.surface, p).distance);
+      EXPECT_LT(d, 1e-6 * L) << "station " << i << " girth point " << h;
+      if (h + 1 < nh) {
+        EXPECT_GT(p.y(), 0.0) << "station " << i << " girth point " << h;
+      }
+      if (h + 1 == nh) {
+        EXPECT_EQ(p.z(), 0.0);
+      }
+    }
+  std::printf("KCS coarse bow cap: reflex quads %d (frontal) -> %d (surface rays)\n", before,
+              after);
+}
+
 // KVLCC2's stern cap (the frontal grid seen on the stern bulb top and aperture, under a deep,
 // narrow skeg section) lifts into quads with reflex corners; the cap untangling removes them,
 // the points stay on the NURBS, and the wall layer of the volume grid has no non-positive cell

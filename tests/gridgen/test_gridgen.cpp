@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -524,6 +525,85 @@ TEST_P(Parents, CapUntanglingLeavesTheirSurfaceGridsAsTheyAre) {
     for (std::size_t n = 0; n < sg.points.size(); ++n)
       ASSERT_EQ(sg.points[n], raw.points[n]) << "level " << c.i << " point " << n;
   }
+}
+
+TEST_P(Parents, SurfaceRayCapsStayOnTheNurbsAndOrderedAlongTheirRays) {
+  // The surface-ray cap layout (CapRays::Always: forced on both caps here, off by default; the
+  // cap untangling then acts on it as on a frontal cap): every cap point within 1e-6 Lpp of the
+  // NURBS by the kernel's own projection, keel on y = 0, waterline on z = 0, girth points off the
+  // centreplane, the stations ordered along each ray (distance from the pole growing), and no
+  // reflex cap quad left.
+  const auto& hull = parent(GetParam());
+  const grid::detail::HullProjector projector(hull);
+  const auto c = grid::cell_counts(grid::GridLevel::Coarse);
+  const int ni = c.i + 1, nh = c.j / 2 + 1;
+  const auto frontal = grid::detail::make_surface_grid(hull, projector, ni, nh, std::nullopt);
+  const auto sg = grid::detail::make_surface_grid(hull, projector, ni, nh, std::nullopt, 12, true,
+                                                  std::nullopt, grid::detail::CapRays::Always);
+  const double L = hull.lpp;
+  int differ = 0;
+  for (int cap = 0; cap < 2; ++cap) {
+    const int n = cap == 0 ? sg.bow_cap : sg.stern_cap;
+    auto idx = [&](int q) { return cap == 0 ? q : ni - 1 - q; };
+    for (int h = 0; h < nh; ++h) {
+      double last = -1.0;
+      for (int q = 1; q < n; ++q) {
+        const auto& p = sg.at(idx(q), h);
+        if ((p - frontal.at(idx(q), h)).norm() > 1e-6 * L) ++differ;
+        EXPECT_LT(distance_to_hull(hull, p), 1e-6 * L) << cap << " " << q << " " << h;
+        if (h == 0) {
+          EXPECT_EQ(p.y(), 0.0);
+        }
+        if (h == nh - 1) {
+          EXPECT_EQ(p.z(), 0.0);
+        }
+        if (h > 0 && h + 1 < nh) {
+          EXPECT_GT(p.y(), 0.0);
+        }
+        // Arc length from the pole along the ray grows station by station (the chord to the
+        // previous station is not zero and the stations do not come back towards the pole).
+        const double d = (p - sg.at(idx(q - 1), h)).norm();
+        EXPECT_GT(d, 1e-6 * L) << cap << " " << q << " " << h;
+        const double r = (p - sg.at(idx(0), h)).norm();
+        EXPECT_GT(r, 0.5 * last) << cap << " " << q << " " << h;
+        last = r;
+      }
+    }
+  }
+  EXPECT_GT(differ, 0) << "the surface rays were not used";
+  const auto t = grid::detail::tangled_cap_quads(sg);
+  EXPECT_EQ(t.reflex, 0);
+  std::printf(
+      "surface-ray caps: %d points differ from the frontal caps, %d reflex, %d poor quads\n",
+      differ, t.reflex, t.poor);
+  // The default (CapRays::Off) is the frontal cap, point for point.
+  const auto off = grid::detail::make_surface_grid(hull, projector, ni, nh, std::nullopt, 12, true,
+                                                   std::nullopt, grid::detail::CapRays::Off);
+  for (std::size_t k = 0; k < off.points.size(); ++k) ASSERT_EQ(off.points[k], frontal.points[k]);
+}
+
+TEST(HullProjector, ProjectPlaneLandsOnTheHullInThePlane) {
+  // Closest points on hull ∩ {p · n = 0} for planes through the x axis: on the NURBS (kernel's
+  // own projection), in the plane, and within the given reach of the query.
+  const auto& hull = parent(0.0);
+  const grid::detail::HullProjector projector(hull);
+  const double L = hull.lpp;
+  int found = 0;
+  for (double deg : {-90.0, -60.0, -30.0, -5.0})
+    for (double xf : {0.02, 0.3, 0.9}) {
+      const double a = deg * std::numbers::pi / 180.0;
+      const nurbs::Point3 er(0.0, std::cos(a), std::sin(a)), n(0.0, -std::sin(a), std::cos(a));
+      // A query off the plane near the hull: the free closest point of a point on the ray.
+      const auto near = projector.project(nurbs::Point3(xf * L, 0.0, 0.0) + 0.05 * L * er);
+      const nurbs::Point3 q = near.point + 0.003 * L * n;
+      const auto hit = projector.project_plane(q, n, 0.05 * L, &near);
+      if (!hit) continue;
+      ++found;
+      EXPECT_NEAR(hit->point.dot(n), 0.0, 1e-9 * L) << deg << " " << xf;
+      EXPECT_LT(distance_to_hull(hull, hit->point), 1e-6 * L) << deg << " " << xf;
+      EXPECT_LT((hit->point - q).norm(), 0.05 * L);
+    }
+  EXPECT_GE(found, 10);
 }
 
 INSTANTIATE_TEST_SUITE_P(VAndU, Parents, ::testing::Values(0.0, 1.0));
