@@ -51,11 +51,13 @@ double first_cell_height(double lpp, double yplus, double reynolds) {
 
 namespace {
 
-constexpr double kSmoothReach = 14.0;  // normal-smoothing sweeps per surface spacing marched
-constexpr int kCapSweeps = 12;         // frontal smoothing sweeps of the polar caps
-constexpr int kPolarRings = 3;         // rings next to each pole smoothed by their own spacing
-constexpr int kOuterSweeps = 200;      // Laplace sweeps evening out the outer points
-constexpr double kOuterReach = 0.15;   // marching distance (Lpp) that aims the outer points
+// Normal-smoothing sweeps per surface spacing marched, and the rings next to each pole smoothed by
+// their own spacing, at the medium level and coarser; finer levels scale both (see build_once).
+constexpr double kSmoothReach = 14.0;
+constexpr int kPolarRings = 3;
+constexpr int kCapSweeps = 12;        // frontal smoothing sweeps of the polar caps
+constexpr int kOuterSweeps = 200;     // Laplace sweeps evening out the outer points
+constexpr double kOuterReach = 0.15;  // marching distance (Lpp) that aims the outer points
 // Finite-volume repair of the near-wall layers (see build_once).
 constexpr int kRepairLayers = 3;       // point layers above the wall checked (cells k 0..2)
 constexpr int kRepairRounds = 8;       // raises of the thickening factor
@@ -195,6 +197,16 @@ HullGrid build_once(const nurbs::HullSurface& hull, const GridSettings& st, int 
                    ring_edges.begin() + static_cast<long>(ring_edges.size() / 2), ring_edges.end());
   const double h_pole = std::clamp(ring_edges[ring_edges.size() / 2], 1e-7 * L, h_surf);
   double polar_owed = 0.0;
+  // n averaging sweeps spread a normal over ~h sqrt(n), so a reach of R sweeps per spacing smooths
+  // the normals over ~sqrt(R d h) after a march d: a fixed R smooths less on a finer grid, and
+  // fixed polar rings cover less of the cap. On the fine level the lines off the concave bow
+  // below the pole (radius ~0.09 m, rings 2-5) then met near their focus (k 43, d 0.075 m).
+  // Finer than medium, R and the polar rings grow with the girth cells (smoothing length and
+  // ring extent as on the medium grid); medium and coarse keep the constants.
+  const double refine =
+      std::max(1.0, static_cast<double>(st.cells.j) / cell_counts(GridLevel::Medium).j);
+  const double reach = kSmoothReach * refine;
+  const int polar_rings = static_cast<int>(std::lround(kPolarRings * refine));
 
   // Half grid (starboard): X[i + ni*(h + nh*k)].
   std::vector<Point3> X(nhalf * static_cast<std::size_t>(nk));
@@ -223,7 +235,7 @@ HullGrid build_once(const nurbs::HullSurface& hull, const GridSettings& st, int 
       for (int i = 0; i < ni; ++i)
         for (int h = 0; h < nh; ++h) {
           const std::size_t n = static_cast<std::size_t>(i + ni * h);
-          if (polar && i >= kPolarRings && i < ni - kPolarRings) {
+          if (polar && i >= polar_rings && i < ni - polar_rings) {
             tmp[n] = F[n];
             continue;
           }
@@ -250,11 +262,11 @@ HullGrid build_once(const nurbs::HullSurface& hull, const GridSettings& st, int 
     const double dk = d[static_cast<std::size_t>(k)];
     if (k > 0) {
       const double dd = dk - d[static_cast<std::size_t>(k - 1)];
-      const int sweeps = static_cast<int>(std::min(200.0, std::floor(kSmoothReach * dd / h_surf)));
+      const int sweeps = static_cast<int>(std::min(200.0, std::floor(reach * dd / h_surf)));
       smooth_normals(N, sweeps, false);
       // The polar rings by their own girth spacing; fractions carried over so the thin
       // first layers are smoothed too.
-      polar_owed += kSmoothReach * dd / h_pole;
+      polar_owed += reach * dd / h_pole;
       const int polar_sweeps = static_cast<int>(std::min(200.0, std::floor(polar_owed)));
       polar_owed -= polar_sweeps;
       smooth_normals(N, polar_sweeps, true);

@@ -14,6 +14,8 @@ hullopt_test(test_openfoam SOURCES test_openfoam.cpp LIBS hullopt::gridgen LABEL
 hullopt_test(test_grid_designs_medium SOURCES test_grid_designs.cpp LIBS hullopt::gridgen
   LABELS gridgen slow)
 target_compile_definitions(test_grid_designs_medium PRIVATE HULLOPT_DESIGN_BOX_MEDIUM)
+# The fine level (113 x 68 x 74 cells) of both parents through the whole gate.
+hullopt_test(test_grid_fine SOURCES test_grid_fine.cpp LIBS hullopt::gridgen LABELS gridgen slow)
 # The shared KVLCC2 and KCS hulls (skipped when ../shared is absent).
 hullopt_test(test_grid_reference SOURCES test_grid_reference.cpp LIBS hullopt::gridgen hullopt::iges
   LABELS gridgen slow)
