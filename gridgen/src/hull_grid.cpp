@@ -201,12 +201,13 @@ HullGrid build_once(const nurbs::HullSurface& hull, const GridSettings& st, int 
   // the normals over ~sqrt(R d h) after a march d: a fixed R smooths less on a finer grid, and
   // fixed polar rings cover less of the cap. On the fine level the lines off the concave bow
   // below the pole (radius ~0.09 m, rings 2-5) then met near their focus (k 43, d 0.075 m).
-  // Finer than medium, R and the polar rings grow with the girth cells (smoothing length and
-  // ring extent as on the medium grid); medium and coarse keep the constants.
+  // Finer than medium, R grows with the girth cells (the medium grid's smoothing length) and the
+  // polar rings with them, rounded up (at least the medium grid's extent from the pole); medium
+  // and coarse keep the constants.
   const double refine =
       std::max(1.0, static_cast<double>(st.cells.j) / cell_counts(GridLevel::Medium).j);
   const double reach = kSmoothReach * refine;
-  const int polar_rings = static_cast<int>(std::lround(kPolarRings * refine));
+  const int polar_rings = static_cast<int>(std::ceil(kPolarRings * refine));
 
   // Half grid (starboard): X[i + ni*(h + nh*k)].
   std::vector<Point3> X(nhalf * static_cast<std::size_t>(nk));
