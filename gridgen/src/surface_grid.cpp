@@ -6,6 +6,7 @@
 #include "surface_grid.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 #include <string>
@@ -118,6 +119,29 @@ HullProjector::Hit HullProjector::project(const Point3& q) const {
   return best;
 }
 
+namespace {
+
+enum class NewtonStep { singular, moved, converged };
+
+// One Newton step on the 2 x 2 system J (du, dv) = -f, J = [a b; c e] row by row, clamped to the
+// patch's parameter box; `converged` once the step is negligible.
+NewtonStep newton_step(const nurbs::Surface& s, const std::array<double, 4>& jac,
+                       const std::array<double, 2>& f, double& u, double& v) {
+  const auto [a, b, c, e] = jac;
+  const double det = a * e - b * c;
+  if (!(std::abs(det) > 1e-300)) return NewtonStep::singular;
+  const double du = -(e * f[0] - b * f[1]) / det, dv = -(a * f[1] - c * f[0]) / det;
+  const double nu = std::clamp(u + du, s.u_min(), s.u_max()),
+               nv = std::clamp(v + dv, s.v_min(), s.v_max());
+  const double step = std::abs(nu - u) + std::abs(nv - v);
+  u = nu;
+  v = nv;
+  return step < 1e-15 * (1.0 + std::abs(u) + std::abs(v)) ? NewtonStep::converged
+                                                          : NewtonStep::moved;
+}
+
+}  // namespace
+
 bool HullProjector::newton_constrained(const Point3& q, int patch, double& u, double& v, bool y0,
                                        bool z0) const {
   // Solve c(u, v) = 0 (one or two coordinates) and, with one constraint, (S - q)·t = 0 with t the
@@ -139,15 +163,9 @@ bool HullProjector::newton_constrained(const Point3& q, int patch, double& u, do
       f1 = (d.s - q).dot(t);
       a = d.su[ax], b = d.sv[ax], c = d.su.dot(t), e = d.sv.dot(t);
     }
-    const double det = a * e - b * c;
-    if (!(std::abs(det) > 1e-300)) return false;
-    const double du = -(e * f0 - b * f1) / det, dv = -(a * f1 - c * f0) / det;
-    const double nu = std::clamp(u + du, s.u_min(), s.u_max()),
-                 nv = std::clamp(v + dv, s.v_min(), s.v_max());
-    const double step = std::abs(nu - u) + std::abs(nv - v);
-    u = nu;
-    v = nv;
-    if (step < 1e-15 * (1.0 + std::abs(u) + std::abs(v))) break;
+    const auto step = newton_step(s, {a, b, c, e}, {f0, f1}, u, v);
+    if (step == NewtonStep::singular) return false;
+    if (step == NewtonStep::converged) break;
   }
   const Point3 p = nurbs::point(s, u, v);
   const double tol = 1e-9 * std::max(1.0, hull_->lpp);
@@ -231,15 +249,9 @@ bool HullProjector::newton_plane(const Point3& q, const Point3& n, int patch, do
     t.normalize();
     const double f0 = d.s.dot(n), f1 = (d.s - q).dot(t);
     const double a = d.su.dot(n), b = d.sv.dot(n), c = d.su.dot(t), e = d.sv.dot(t);
-    const double det = a * e - b * c;
-    if (!(std::abs(det) > 1e-300)) return false;
-    const double du = -(e * f0 - b * f1) / det, dv = -(a * f1 - c * f0) / det;
-    const double nu = std::clamp(u + du, s.u_min(), s.u_max()),
-                 nv = std::clamp(v + dv, s.v_min(), s.v_max());
-    const double step = std::abs(nu - u) + std::abs(nv - v);
-    u = nu;
-    v = nv;
-    if (step < 1e-15 * (1.0 + std::abs(u) + std::abs(v))) break;
+    const auto step = newton_step(s, {a, b, c, e}, {f0, f1}, u, v);
+    if (step == NewtonStep::singular) return false;
+    if (step == NewtonStep::converged) break;
   }
   const Point3 p = nurbs::point(s, u, v);
   return std::abs(p.dot(n)) < 1e-9 * std::max(1.0, hull_->lpp);
