@@ -17,6 +17,15 @@ using namespace hullopt;
 
 namespace {
 
+// The shared hull at reference/hulls/<file> in the ship frame at `draft`.
+nurbs::HullSurface ship_frame_hull(const std::filesystem::path& path, double draft) {
+  auto model = iges::read_iges(path);
+  nurbs::FrameOptions f;
+  f.draft = draft;
+  nurbs::FrameReport fr;
+  return nurbs::to_ship_frame(std::move(model.patches), f, fr);
+}
+
 struct Reference {
   const char* file;
   double draft;  // design draft (m), as in tests/app/test_hull_reference.cpp
@@ -28,11 +37,7 @@ TEST_P(SharedHulls, EveryStationChainsAndTheCoarseGridIsBuilt) {
   const auto path = std::filesystem::path(HULLOPT_SHARED_DIR) / "reference/hulls" / GetParam().file;
   if (!std::filesystem::exists(path))
     GTEST_SKIP() << path << " not found: the shared reference hulls are not checked out";
-  auto model = iges::read_iges(path);
-  nurbs::FrameOptions f;
-  f.draft = GetParam().draft;
-  nurbs::FrameReport fr;
-  const auto hull = nurbs::to_ship_frame(std::move(model.patches), f, fr);
+  const auto hull = ship_frame_hull(path, GetParam().draft);
   const auto counts = grid::cell_counts(grid::GridLevel::Coarse);
   const int ni = counts.i + 1, nh = counts.j / 2 + 1;
   const grid::detail::HullProjector projector(hull);
@@ -69,11 +74,7 @@ TEST(SharedHullKcs, SurfaceRayBowCapHasFewerReflexQuadsThanTheFrontalCap) {
   const auto path = std::filesystem::path(HULLOPT_SHARED_DIR) / "reference/hulls/kcs/ship_kcs.igs";
   if (!std::filesystem::exists(path))
     GTEST_SKIP() << path << " not found: the shared reference hulls are not checked out";
-  auto model = iges::read_iges(path);
-  nurbs::FrameOptions f;
-  f.draft = 0.3418;
-  nurbs::FrameReport fr;
-  const auto hull = nurbs::to_ship_frame(std::move(model.patches), f, fr);
+  const auto hull = ship_frame_hull(path, 0.3418);
   const auto counts = grid::cell_counts(grid::GridLevel::Coarse);
   const int ni = counts.i + 1, nh = counts.j / 2 + 1;
   const grid::detail::HullProjector projector(hull);
@@ -117,11 +118,7 @@ TEST(SharedHullKvlcc2, SternCapUntangledAndCoarseGridPassesTheGate) {
       std::filesystem::path(HULLOPT_SHARED_DIR) / "reference/hulls/kvlcc2/ship_kvlcc2.igs";
   if (!std::filesystem::exists(path))
     GTEST_SKIP() << path << " not found: the shared reference hulls are not checked out";
-  auto model = iges::read_iges(path);
-  nurbs::FrameOptions f;
-  f.draft = 0.3586;
-  nurbs::FrameReport fr;
-  const auto hull = nurbs::to_ship_frame(std::move(model.patches), f, fr);
+  const auto hull = ship_frame_hull(path, 0.3586);
   const auto counts = grid::cell_counts(grid::GridLevel::Coarse);
   const int ni = counts.i + 1, nh = counts.j / 2 + 1;
   const grid::detail::HullProjector projector(hull);
