@@ -1,5 +1,7 @@
 // hullopt grid …: the O-O grid around a hull, its quality report, VTS / Plot3D output, SVG
 // pictures.
+#include <fmt/format.h>
+
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
@@ -151,10 +153,12 @@ void add_grid_commands(CLI::App& app) {
       // default disk position (study::PropellerSpec::x).
       const double x_default = study::PropellerSpec{}.x;
       const double x_prop = s.propeller ? s.propeller->x : x_default * g.grid.lpp;
-      const std::string what = s.propeller ? std::string("the propeller plane (--prop)")
-                                           : "the propeller plane (the study's default x/Lpp " +
-                                                 std::to_string(x_default).substr(0, 4) +
-                                                 "; no --prop, so no propeller refinement)";
+      const std::string what = s.propeller
+                                   ? std::string("the propeller plane (--prop)")
+                                   : fmt::format(
+                                         "the propeller plane (the study's default x/Lpp {:g}; no "
+                                         "--prop, so no propeller refinement)",
+                                         x_default);
       try {
         const auto files = grid::write_grid_pictures(g.grid, o->picture, x_prop, pic, what);
         if (!o->json)
