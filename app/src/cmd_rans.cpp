@@ -28,7 +28,7 @@ struct RansOptions {
   double wake_x = std::numeric_limits<double>::quiet_NaN();
   double wake_y = 0.0, wake_z = std::numeric_limits<double>::quiet_NaN();
   double wake_radius = 0.0, wake_hub = 0.2;
-  double pressure_relaxation = 1.0;
+  double pressure_relaxation = std::numeric_limits<double>::quiet_NaN();  // NaN: automatic
   int freeze_eddy_viscosity = 0;
   double sst_tu = 0.01, sst_viscosity_ratio = 10.0;
   bool implicit_symmetry = false, lagged_symmetry = false;  // neither: the model's default
@@ -57,9 +57,10 @@ void run_rans(const RansOptions& o) {
   if (o.threads < 0) throw UserError("--threads must be >= 0 (0 = all cores)");
   if ((o.rho > 0.0) != (o.u0 > 0.0))
     throw UserError("--rho and --u0 go together (newtons at model scale)");
-  if (!(o.pressure_relaxation > 0.0 && o.pressure_relaxation <= 1.0))
+  const bool auto_relaxation = std::isnan(o.pressure_relaxation);
+  if (!auto_relaxation && !(o.pressure_relaxation > 0.0 && o.pressure_relaxation <= 1.0))
     throw UserError(
-        "--pressure-relaxation must be in (0, 1]; 0.5 is the robust choice on ship grids");
+        "--pressure-relaxation must be in (0, 1]; leave it out for the automatic choice");
   if (o.freeze_eddy_viscosity < 0)
     throw UserError("--freeze-eddy-viscosity must be >= 0 (0 = never freeze)");
   if (!(o.sst_tu > 0.0 && o.sst_tu <= 0.2))
@@ -68,7 +69,7 @@ void run_rans(const RansOptions& o) {
     throw UserError("--sst-viscosity-ratio must be in (0, 1e4] (free-stream nu_t/nu)");
   s.sst_freestream_intensity = o.sst_tu;
   s.sst_freestream_viscosity_ratio = o.sst_viscosity_ratio;
-  s.pressure_relaxation = o.pressure_relaxation;
+  if (!auto_relaxation) s.pressure_relaxation = o.pressure_relaxation;
   s.eddy_viscosity_freeze = o.freeze_eddy_viscosity;
   if (o.implicit_symmetry && o.lagged_symmetry)
     throw UserError("--implicit-symmetry and --lagged-symmetry exclude each other");
@@ -95,6 +96,14 @@ void run_rans(const RansOptions& o) {
   const rans::RunReport rep =
       solver->run(o.iterations);  // DivergenceError: exit 1, nothing written
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  if (const int drop = solver->pressure_relaxation_drop(); drop > 0)
+    std::printf(
+        "pressure relaxation 1 -> %g after iteration %d: the continuity residual was %.3g "
+        "and not falling (docs/rans.md)\n",
+        solver->pressure_relaxation(), drop,
+        static_cast<std::size_t>(drop) <= rep.history.size()
+            ? rep.history[static_cast<std::size_t>(drop) - 1].mass
+            : 0.0);
   const rans::Forces f = solver->forces();
   const auto ws = solver->wall_statistics();
 
@@ -169,6 +178,11 @@ void run_rans(const RansOptions& o) {
   j["wall_time_s"] = wall;
   j["threads"] = o.threads;
   j["implicit_symmetry"] = solver->settings().implicit_symmetry.value_or(false);
+  // "auto" (1, dropping once when continuity stalls) or the value given; the value in use at the
+  // end and the iteration it dropped after (0: never).
+  j["pressure_relaxation"] = {{"mode", auto_relaxation ? "auto" : "set"},
+                              {"final", solver->pressure_relaxation()},
+                              {"dropped_at_iteration", solver->pressure_relaxation_drop()}};
   if (have_wake) {
     j["wake"] = {{"x_m", wk.x},
                  {"y_m", wk.y},
@@ -186,12 +200,14 @@ void run_rans(const RansOptions& o) {
                     {"pressure", {n.pressure.x(), n.pressure.y(), n.pressure.z()}}};
   }
   std::string csv =
-      "iteration,mass,momentum_x,momentum_y,momentum_z,ct,cf,cp,pressure_iterations,k,omega\n";
+      "iteration,mass,momentum_x,momentum_y,momentum_z,ct,cf,cp,pressure_iterations,k,omega,"
+      "pressure_relaxation\n";
   for (const auto& r : rep.history) {
     char line[256];
-    std::snprintf(line, sizeof line, "%d,%.6e,%.6e,%.6e,%.6e,%.8e,%.8e,%.8e,%d,%.6e,%.6e\n",
+    std::snprintf(line, sizeof line, "%d,%.6e,%.6e,%.6e,%.6e,%.8e,%.8e,%.8e,%d,%.6e,%.6e,%g\n",
                   r.iteration, r.mass, r.momentum[0], r.momentum[1], r.momentum[2], r.ct, r.cf,
-                  r.cp, r.pressure_iterations, r.turbulence[0], r.turbulence[1]);
+                  r.cp, r.pressure_iterations, r.turbulence[0], r.turbulence[1],
+                  r.pressure_relaxation);
     csv += line;
   }
   std::string wcsv = "r_m,theta_rad,x_m,y_m,z_m,u,v,w\n";
@@ -224,7 +240,8 @@ void add_rans_commands(CLI::App& app) {
   cmd->add_option("--iterations", opts->iterations, "maximum iterations (default 2000)");
   cmd->add_option("--threads", opts->threads, "OpenMP threads (0 = all)");
   cmd->add_option("--pressure-relaxation", opts->pressure_relaxation,
-                  "SIMPLEC pressure relaxation (default 1; 0.5 on ship grids, docs/rans.md)");
+                  "SIMPLEC pressure relaxation in (0, 1], used as given (default: automatic, 1 "
+                  "until the continuity residual stalls, then 0.5; docs/rans.md)");
   cmd->add_option(
       "--freeze-eddy-viscosity", opts->freeze_eddy_viscosity,
       "stop updating the eddy viscosity (Baldwin-Lomax, or SST's k and omega) from this "

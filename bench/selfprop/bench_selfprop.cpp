@@ -327,7 +327,7 @@ int main(int argc, char** argv) {
   rs.eddy_viscosity_freeze = eddy_freeze;
   rs.threads = threads;
   fmt::print("Baldwin-Lomax, pressure relaxation {:g}, eddy viscosity frozen at {} (0: never)\n",
-             rs.pressure_relaxation, rs.eddy_viscosity_freeze);
+             pressure_relaxation, rs.eddy_viscosity_freeze);
   hullopt::rans::Solver solver(hg.grid, rs);
   t0 = Clock::now();
   hullopt::rans::RunReport towed;

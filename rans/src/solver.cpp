@@ -35,6 +35,16 @@ std::string cell_text(const Mesh& m, std::size_t c) {
 
 }  // namespace
 
+bool continuity_stalled(std::span<const IterationRecord> history, const StallRule& rule) {
+  const std::size_t n = history.size();
+  const auto w = static_cast<std::size_t>(std::max(rule.window, 1));
+  if (n < static_cast<std::size_t>(std::max(rule.start, 1)) || n <= w) return false;
+  double before = std::numeric_limits<double>::infinity(), recent = before;
+  for (std::size_t i = 0; i < n - w; ++i) before = std::min(before, history[i].mass);
+  for (std::size_t i = n - w; i < n; ++i) recent = std::min(recent, history[i].mass);
+  return recent > rule.level && recent > rule.progress * before;
+}
+
 ForcesNewton to_newtons(const Forces& f, double rho, double u0) {
   const double q = 0.5 * rho * u0 * u0 * f.s0;
   return {f.total * q, f.friction * q, f.pressure * q};
@@ -58,6 +68,11 @@ struct Solver::Impl {
   std::array<double, 4> residual_scale{};
   int iterations = 0;
   std::vector<IterationRecord> history;
+  // Pressure relaxation in use; automatic (Settings::pressure_relaxation unset): 1 until the
+  // continuity residual stalls, then Settings::stall_pressure_relaxation (iteration in
+  // alpha_p_drop).
+  double alpha_p = 1.0;
+  int alpha_p_drop = 0;
 
   // Work arrays.
   std::vector<Mat3> gradU;  // gradU[c](a, b) = d u_a / d x_b
@@ -478,7 +493,7 @@ struct Solver::Impl {
       });
       U[c] -= D[c] / m.vol[c] * g;
     }
-    const double ap_relax = s.pressure_relaxation;
+    const double ap_relax = alpha_p;
 #pragma omp parallel for num_threads(ntc) schedule(static)
     for (std::size_t c = 0; c < nc; ++c) p[c] += ap_relax * pc[c];
     return mass;
@@ -637,6 +652,7 @@ struct Solver::Impl {
     rec.cf = f.cf;
     rec.cp = f.cp;
     rec.pressure_iterations = pit;
+    rec.pressure_relaxation = alpha_p;
     history.push_back(rec);
     check_divergence(iterations, mass);
   }
@@ -653,8 +669,16 @@ Solver::Solver(const grid::StructuredGrid& grid, Settings settings)
                      " is outside 0 … 1e7");
   if (!(settings.velocity_relaxation > 0.0 && settings.velocity_relaxation <= 1.0))
     throw SetupError("velocity_relaxation must be in (0, 1]");
-  if (!(settings.pressure_relaxation > 0.0 && settings.pressure_relaxation <= 1.0))
+  if (settings.pressure_relaxation &&
+      !(*settings.pressure_relaxation > 0.0 && *settings.pressure_relaxation <= 1.0))
     throw SetupError("pressure_relaxation must be in (0, 1]");
+  if (!(settings.stall_pressure_relaxation > 0.0 && settings.stall_pressure_relaxation <= 1.0))
+    throw SetupError("stall_pressure_relaxation must be in (0, 1]");
+  {
+    const StallRule& r = settings.pressure_stall;
+    if (!(r.start >= 1 && r.window >= 1 && r.level >= 0.0 && r.progress > 0.0))
+      throw SetupError("pressure_stall needs start >= 1, window >= 1, level >= 0, progress > 0");
+  }
   if (!(settings.bl_relaxation > 0.0 && settings.bl_relaxation <= 1.0))
     throw SetupError("bl_relaxation must be in (0, 1]");
   if (!(settings.bl_peak_band >= 0.0 && settings.bl_peak_band < 0.5))
@@ -673,6 +697,7 @@ Solver::Solver(const grid::StructuredGrid& grid, Settings settings)
   }
   grid::validate_layout(grid);
   I.s = std::move(settings);
+  I.alpha_p = I.s.pressure_relaxation.value_or(1.0);
   if (!I.s.implicit_symmetry)  // the model's default (solver.hpp)
     I.s.implicit_symmetry = I.s.model == TurbulenceModel::KOmegaSST;
   I.nt = I.s.threads > 0 ? I.s.threads : omp_get_max_threads();
@@ -769,6 +794,12 @@ std::span<const double> Solver::eddy_viscosity() const {
 const Settings& Solver::settings() const {
   return impl_->s;
 }
+double Solver::pressure_relaxation() const {
+  return impl_->alpha_p;
+}
+int Solver::pressure_relaxation_drop() const {
+  return impl_->alpha_p_drop;
+}
 std::span<const double> Solver::turbulent_kinetic_energy() const {
   return impl_->kt;
 }
@@ -799,6 +830,13 @@ RunReport Solver::run(int max_iterations) {
     if (I.converged()) {
       rep.converged = true;
       break;
+    }
+    // Automatic pressure relaxation: give up on 1 once, when continuity stalls (docs/rans.md).
+    if (!I.s.pressure_relaxation && I.alpha_p_drop == 0 &&
+        continuity_stalled(I.history, I.s.pressure_stall)) {
+      I.alpha_p = I.s.stall_pressure_relaxation;
+      I.alpha_p_drop = I.iterations;
+      rep.pressure_relaxation_drop = I.iterations;
     }
   }
   if (rep.iterations == 0) rep.converged = I.converged();
@@ -887,6 +925,8 @@ State Solver::state() const {
   st.residual_scale = I.residual_scale;
   st.iterations = I.iterations;
   st.history = I.history;
+  st.pressure_relaxation = I.alpha_p;
+  st.pressure_relaxation_drop = I.alpha_p_drop;
   return st;
 }
 
@@ -922,6 +962,11 @@ void Solver::set_state(State st) {
   I.residual_scale = st.residual_scale;
   I.iterations = st.iterations;
   I.history = std::move(st.history);
+  // An explicit pressure relaxation stays as set; the automatic one continues where the state was.
+  if (!I.s.pressure_relaxation) {
+    I.alpha_p_drop = std::max(st.pressure_relaxation_drop, 0);
+    I.alpha_p = I.alpha_p_drop > 0 ? I.s.stall_pressure_relaxation : 1.0;
+  }
   I.compute_gradients();
 }
 
@@ -949,8 +994,13 @@ void Solver::write_vtk(const std::filesystem::path& file) const {
     for (int q = 0; q < 3; ++q) tw.values[3 * w.cell + static_cast<std::size_t>(q)] = w.tau[q];
     cps.values[w.cell] = 2.0 * I.p[w.cell];
   }
-  arrays = {std::move(vel), std::move(pr), std::move(cp), std::move(nu),
-            std::move(yp),  std::move(tw), std::move(cps)};
+  // Continuity error of the current face fluxes per unit volume (sum F / V, i.e. div u): where
+  // the pressure-velocity coupling struggles (docs/rans.md, "The fine O-O grid").
+  detail::CellArray mi{"mass_imbalance", 1, std::vector<double>(I.nc, 0.0)};
+  I.imbalance(mi.values);
+  for (std::size_t c = 0; c < I.nc; ++c) mi.values[c] /= I.m.vol[c];
+  arrays = {std::move(vel), std::move(pr), std::move(cp),  std::move(nu),
+            std::move(yp),  std::move(tw), std::move(cps), std::move(mi)};
   if (!I.kt.empty()) {
     arrays.push_back({"turbulent_kinetic_energy", 1, I.kt});
     arrays.push_back({"specific_dissipation", 1, I.om});

@@ -4,6 +4,8 @@ hullopt_test(test_rans_turbulent SOURCES test_turbulent.cpp LIBS hullopt::rans L
 hullopt_test(test_rans_order SOURCES test_order.cpp LIBS hullopt::rans LABELS rans)
 
 hullopt_test(test_rans_solver SOURCES test_solver.cpp LIBS hullopt::rans LABELS rans)
+# The automatic pressure relaxation: stall rule on histories, the drop, restart, explicit values.
+hullopt_test(test_rans_relaxation SOURCES test_relaxation.cpp LIBS hullopt::rans LABELS rans)
 # The command line, run as a user would; skips when the hullopt executable was not built.
 hullopt_test(test_rans_cli SOURCES test_cli.cpp LIBS hullopt::rans nlohmann_json::nlohmann_json LABELS rans)
 if(TARGET hullopt)

@@ -61,6 +61,30 @@ TEST(RansCli, PlateRunWritesTheResults) {
   // The field file reads back as a grid (it carries the tags).
   EXPECT_NO_THROW(hr::read_grid_vts(dir / "out" / "fields.vts"));
   EXPECT_FALSE(j["implicit_symmetry"].get<bool>());  // laminar's default: lagged
+  // The automatic pressure relaxation, not needed here: recorded as such, never dropped.
+  EXPECT_EQ(j["pressure_relaxation"]["mode"].get<std::string>(), "auto");
+  EXPECT_EQ(j["pressure_relaxation"]["final"].get<double>(), 1.0);
+  EXPECT_EQ(j["pressure_relaxation"]["dropped_at_iteration"].get<int>(), 0);
+  {
+    std::ifstream rc(dir / "out" / "residuals.csv");
+    std::string header;
+    std::getline(rc, header);
+    EXPECT_NE(header.find(",pressure_relaxation"), std::string::npos) << header;
+  }
+  // A value given on the command line is used as given.
+  ASSERT_EQ(run_cli((dir / "plate.vts").string() +
+                        " --rn 1e5 --model laminar --iterations 30 --threads 1 "
+                        "--pressure-relaxation 0.7 -o " +
+                        (dir / "set").string(),
+                    &out),
+            0)
+      << out;
+  {
+    std::ifstream jp(dir / "set" / "forces.json");
+    const auto jset = nlohmann::json::parse(jp);
+    EXPECT_EQ(jset["pressure_relaxation"]["mode"].get<std::string>(), "set");
+    EXPECT_EQ(jset["pressure_relaxation"]["final"].get<double>(), 0.7);
+  }
 
   // --implicit-symmetry iterates the symmetry faces differently, to the same discrete solution.
   ASSERT_EQ(run_cli((dir / "plate.vts").string() +

@@ -46,6 +46,18 @@ class SetupError : public std::invalid_argument {
   using std::invalid_argument::invalid_argument;
 };
 
+/// When the automatic pressure relaxation gives up on 1: from iteration `start` on, the smallest
+/// normalised continuity residual of the last `window` iterations is still above `level` and above
+/// `progress` times the smallest one before that window (high and not falling). Measured at
+/// relaxation 1 (docs/rans.md): the V parent's fine grid 3.7e-2 over iterations 101-150 (a
+/// growing oscillation off the bow pole), its medium grid 6.7e-5.
+struct StallRule {
+  int start = 150;
+  int window = 50;
+  double level = 0.01;
+  double progress = 0.5;
+};
+
 struct Settings {
   double reynolds = 1e6;  ///< Rn = U0 L / nu
   TurbulenceModel model = TurbulenceModel::BaldwinLomax;
@@ -59,9 +71,13 @@ struct Settings {
   // Numerics (defaults suit ship grids; docs/rans.md).
   Coupling coupling = Coupling::Simplec;
   double velocity_relaxation = 0.8;
-  double pressure_relaxation = 1.0;  ///< SIMPLEC: 1; SIMPLE: about 1 - velocity_relaxation
-  bool bounded_convection = true;    ///< clip the linear-upwind face value between the two cells
-  double convection_blend = 1.0;     ///< 0 = first-order upwind … 1 = (bounded) linear upwind
+  /// Set: used as given for the whole run (SIMPLEC: 1; SIMPLE: about 1 - velocity_relaxation).
+  /// Unset (automatic): 1, dropped once to stall_pressure_relaxation when the continuity residual
+  /// stalls (continuity_stalled with pressure_stall; docs/rans.md, "The fine O-O grid").
+  std::optional<double> pressure_relaxation;
+  double stall_pressure_relaxation = 0.5;
+  bool bounded_convection = true;  ///< clip the linear-upwind face value between the two cells
+  double convection_blend = 1.0;   ///< 0 = first-order upwind … 1 = (bounded) linear upwind
   /// Symmetry faces' tangential momentum term implicit per component instead of a lagged value:
   /// the same discrete equations at convergence, but lines next to a symmetry plane with a strong
   /// normal coupling (the Wigley wake sheet) no longer converge at ~3 % per 100 iterations.
@@ -106,6 +122,9 @@ struct Settings {
   double sst_freestream_viscosity_ratio = 10.0;  ///< nu_t / nu
   double sst_relaxation = 0.8;                   ///< implicit under-relaxation of k and omega
 
+  /// The automatic pressure relaxation's stall rule (unused when pressure_relaxation is set).
+  StallRule pressure_stall;
+
   /// Velocity on Inflow faces (and far-field inflow) at a non-dimensional position; empty: (1, 0,
   /// 0).
   std::function<Eigen::Vector3d(const Eigen::Vector3d&)> inflow_velocity;
@@ -133,12 +152,20 @@ struct IterationRecord {
   double ct = 0.0, cf = 0.0, cp = 0.0;
   int pressure_iterations = 0;
   std::array<double, 2> turbulence{};  ///< SST: normalised k and omega residuals (else 0)
+  double pressure_relaxation = 0.0;    ///< the relaxation this iteration used
 };
+
+/// The stall rule on a residual history (a pure function; Settings::pressure_relaxation).
+[[nodiscard]] bool continuity_stalled(std::span<const IterationRecord> history,
+                                      const StallRule& rule);
 
 struct RunReport {
   int iterations = 0;        ///< done in this call
   int total_iterations = 0;  ///< since the start of the state
   bool converged = false;
+  /// The automatic pressure relaxation dropped at the end of this iteration (0: not, or not in
+  /// this call); Solver::pressure_relaxation_drop() gives it for the whole state.
+  int pressure_relaxation_drop = 0;
   std::vector<IterationRecord> history;  ///< this call's iterations
 };
 
@@ -152,6 +179,11 @@ struct State {
   std::array<double, 2> turbulence_scale{};
   int iterations = 0;
   std::vector<IterationRecord> history;  ///< all iterations so far (for the stop criterion)
+  /// The pressure relaxation in use (information) and the iteration after which the automatic one
+  /// dropped (0: none). A solver with the automatic relaxation continues from the drop: 1 before,
+  /// stall_pressure_relaxation after; one with a set relaxation keeps it.
+  double pressure_relaxation = 0.0;
+  int pressure_relaxation_drop = 0;
 };
 
 /// Nominal wake on a polar grid over a disk normal to x: radius rp, hub radius rh, centre (y, z).
@@ -210,6 +242,10 @@ class Solver {
   [[nodiscard]] std::span<const double> cell_pressures() const;            ///< p/(rho U0^2)
   [[nodiscard]] std::span<const double> eddy_viscosity() const;  ///< nu_t on U0 L (x Rn: nu_t/nu)
   [[nodiscard]] const Settings& settings() const;
+  /// The pressure relaxation the next iteration uses, and the iteration after which the automatic
+  /// one dropped to Settings::stall_pressure_relaxation (0: it did not; always 0 when set).
+  [[nodiscard]] double pressure_relaxation() const;
+  [[nodiscard]] int pressure_relaxation_drop() const;
   /// SST only (empty otherwise): k/U0^2, omega L/U0, wall distance of the cell centres / L.
   [[nodiscard]] std::span<const double> turbulent_kinetic_energy() const;
   [[nodiscard]] std::span<const double> specific_dissipation() const;
