@@ -158,6 +158,15 @@ TEST(StudyConfig, ResultDefiningJsonIgnoresWorkers) {
   EXPECT_EQ(g.optimizer.xtol_abs, 0.01);
   EXPECT_EQ(st::result_defining_json(a), st::result_defining_json(f));
   EXPECT_NE(st::result_defining_json(a), st::result_defining_json(g));
+  // Pressure relaxation: unset is the solver's automatic rule, which differs from a fixed 1 (no
+  // drop on a stall), so the two are different studies; a value given is passed on as given.
+  const auto h = st::parse_study(two_parents() + "[rans]\npressure_relaxation = 1.0\n", kFile);
+  const auto i = st::parse_study(two_parents() + "[rans]\npressure_relaxation = 0.5\n", kFile);
+  EXPECT_FALSE(a.rans.pressure_relaxation.has_value());
+  ASSERT_TRUE(i.rans.pressure_relaxation.has_value());
+  EXPECT_EQ(*i.rans.pressure_relaxation, 0.5);
+  EXPECT_NE(st::result_defining_json(a), st::result_defining_json(h));
+  EXPECT_NE(st::result_defining_json(h), st::result_defining_json(i));
 }
 
 // Least squares worked by hand: points (0, 0), (1, 1), (2, 1): c̄ = 1, m̄ = 2/3, Σ(c − c̄)² = 2,

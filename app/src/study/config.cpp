@@ -570,12 +570,13 @@ std::string result_defining_json(const StudyConfig& c) {
                {"far_field", g.far_field},
                {"min_quality", g.min_quality}};
   const auto& r = c.rans;
-  j["rans"] = {{"turbulence", r.turbulence},
-               {"max_iterations", r.max_iterations},
-               {"residual_drop", r.residual_drop},
-               {"force_tolerance", r.force_tolerance},
-               {"pressure_relaxation", r.pressure_relaxation},
-               {"freeze_eddy_viscosity", r.freeze_eddy_viscosity}};
+  j["rans"] = {
+      {"turbulence", r.turbulence},
+      {"max_iterations", r.max_iterations},
+      {"residual_drop", r.residual_drop},
+      {"force_tolerance", r.force_tolerance},
+      {"pressure_relaxation", r.pressure_relaxation ? json(*r.pressure_relaxation) : json("auto")},
+      {"freeze_eddy_viscosity", r.freeze_eddy_viscosity}};
   j["selfprop"] = {{"max_iterations", c.selfprop.max_iterations},
                    {"thrust_tolerance", c.selfprop.thrust_tolerance},
                    {"rans_iterations", c.selfprop.rans_iterations},

@@ -477,6 +477,12 @@ TowedResult towed_stage(const StudyConfig& c, const nurbs::HullSurface& hull,
                 {"cf", f.cf},
                 {"cp", f.cp},
                 {"rt_tow", f.ct * q},
+                // "auto" unless the study sets it; the value in use at the end and the
+                // iteration at which the automatic rule dropped it (0: never).
+                {"pressure_relaxation",
+                 {{"mode", c.rans.pressure_relaxation ? "set" : "auto"},
+                  {"final", state->solver->pressure_relaxation()},
+                  {"dropped_at_iteration", state->solver->pressure_relaxation_drop()}}},
                 {"history", history_json(history)}};
   if (!converged) out.report["note"] = "not converged within rans.max_iterations";
   out.cfd = state;

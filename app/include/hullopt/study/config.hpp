@@ -77,11 +77,12 @@ struct RansSpec {
   double residual_drop = 1e-4;
   double force_tolerance = 1e-3;
   int threads = 0;  // per evaluation; 0: all cores / workers
-  // The solver's defaults: Baldwin-Lomax converges on the hull grids without relaxing the
-  // pressure or freezing the eddy viscosity (docs/rans.md). A freeze makes the self-propelled
-  // answer depend on when it strikes (docs/selfprop.md), so it is off unless asked for.
-  double pressure_relaxation = 1.0;
-  int freeze_eddy_viscosity = 0;  // 0: never freeze
+  // The solver's defaults: unset pressure relaxation is automatic (1, dropped once to 0.5 when
+  // the continuity residual stalls, as on the fine grid; docs/rans.md); the eddy viscosity is
+  // never frozen. A freeze makes the self-propelled answer depend on when it strikes
+  // (docs/selfprop.md), so it is off unless asked for.
+  std::optional<double> pressure_relaxation;  // unset: automatic
+  int freeze_eddy_viscosity = 0;              // 0: never freeze
 };
 
 struct SelfPropSpec {
