@@ -66,9 +66,9 @@ TEST(RansCli, PlateRunWritesTheResults) {
   EXPECT_EQ(j["pressure_relaxation"]["final"].get<double>(), 1.0);
   EXPECT_EQ(j["pressure_relaxation"]["dropped_at_iteration"].get<int>(), 0);
   {
-    std::ifstream rc(dir / "out" / "residuals.csv");
+    std::ifstream csv(dir / "out" / "residuals.csv");
     std::string header;
-    std::getline(rc, header);
+    std::getline(csv, header);
     EXPECT_NE(header.find(",pressure_relaxation"), std::string::npos) << header;
   }
   // A value given on the command line is used as given.
