@@ -1,6 +1,9 @@
 # Grid generator: quality gate, first-cell height, writers, surface grid on the NURBS, pictures.
 hullopt_test(test_gridgen SOURCES test_gridgen.cpp test_svg.cpp LIBS hullopt::gridgen LABELS gridgen)
 target_include_directories(test_gridgen PRIVATE ${PROJECT_SOURCE_DIR}/gridgen/src)
+# Poisson solver with wall control functions: coaxial-cylinder gap, fixed points.
+hullopt_test(test_grid_elliptic SOURCES test_elliptic.cpp LIBS hullopt::gridgen LABELS gridgen)
+target_include_directories(test_grid_elliptic PRIVATE ${PROJECT_SOURCE_DIR}/gridgen/src)
 hullopt_test(test_grid_cli SOURCES test_grid_cli.cpp LIBS nlohmann_json::nlohmann_json LABELS gridgen)
 add_dependencies(test_grid_cli hullopt)
 # Design box of Table III: a fast six-design subset, and the full 36-design factorial as `slow`.
