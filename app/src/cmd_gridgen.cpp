@@ -22,7 +22,7 @@ namespace hullopt::app {
 namespace {
 
 struct GridOptions {
-  std::string file, out, level = "medium", format, prop, picture;
+  std::string file, out, level = "medium", format, prop, picture, elliptic = "laplace";
   std::optional<long> cells;
   int picture_every = 1;
   double yplus = 1.0, reynolds = 3.11e6;
@@ -86,6 +86,10 @@ void add_grid_commands(CLI::App& app) {
   cmd->add_option("--rn", o->reynolds, "Reynolds number U Lpp / nu")->check(CLI::PositiveNumber);
   cmd->add_option("--prop", o->prop,
                   "Propeller disk x,z,D,hub (m, ship frame): refine the grid there");
+  cmd->add_option("--elliptic", o->elliptic,
+                  "Elliptic step of the volume grid: laplace (index-space sweeps off near the "
+                  "wall, default) | poisson (Poisson solver with wall control functions)")
+      ->check(CLI::IsMember({"laplace", "poisson"}));
   cmd->add_flag("--report", o->report, "Print the quality report");
   cmd->add_flag("--json", o->json, "With --report: print the report as one JSON object");
   cmd->add_flag("--fv-gate,!--no-fv-gate", o->fv_gate,
@@ -120,6 +124,8 @@ void add_grid_commands(CLI::App& app) {
     }
     s.yplus = o->yplus;
     s.reynolds = o->reynolds;
+    s.elliptic =
+        o->elliptic == "poisson" ? grid::EllipticMethod::Poisson : grid::EllipticMethod::Laplace;
     s.limits.face_pyramids_in_gate = o->fv_gate;
     if (!o->prop.empty()) s.propeller = parse_prop(o->prop);
     grid::HullGrid g;

@@ -149,15 +149,18 @@ PoissonResult poisson_smooth(std::vector<V3>& X, int ni, int nh, int nk,
         }
     }
   std::vector<V3> C(nw, V3::Zero());
-  const int nl = nk - 2;
-  std::vector<double> sub(static_cast<std::size_t>(nl)), diag(sub), sup(sub);
-  std::vector<V3> rhs(static_cast<std::size_t>(nl)), sol(rhs);
+  std::vector<double> sub(static_cast<std::size_t>(nk)), diag(sub), sup(sub);
+  std::vector<V3> rhs(static_cast<std::size_t>(nk)), sol(rhs);
   std::vector<double> decay(static_cast<std::size_t>(nk), 0.0);
   for (int k = 1; k < nk - 1; ++k)
     decay[static_cast<std::size_t>(k)] = std::exp(-opt.control_decay * (k - 1));
 
   PoissonResult res;
-  for (int sweep = 0; sweep < opt.sweeps; ++sweep) {
+  const int polish_top = std::clamp(opt.polish_layers, 1, nk - 2);
+  for (int sweep = 0; sweep < opt.sweeps + opt.polish_sweeps; ++sweep) {
+    // Polish sweeps: the k lines only up to polish_layers, the grid above held, so that the
+    // wall control converges without chasing the slowly converging outer field.
+    const int nl = sweep < opt.sweeps ? nk - 2 : polish_top;
     double change = 0.0;
     for (int h = h_lo; h <= h_hi; ++h)
       for (int i = 1; i + 1 < ni; ++i) {
@@ -207,7 +210,7 @@ PoissonResult poisson_smooth(std::vector<V3>& X, int ni, int nh, int nk,
             sub[l] = 0.0;
           }
           if (k == nl) {
-            r -= sup[l] * X[b.idx(i, h, nk - 1)];
+            r -= sup[l] * X[b.idx(i, h, nl + 1)];
             sup[l] = 0.0;
           }
           rhs[l] = r;

@@ -14,22 +14,25 @@ namespace hullopt::grid::detail {
 enum class RowKind { Fixed, MirrorY, MirrorZ };
 
 struct PoissonOptions {
-  int sweeps = 300;         ///< k-line SOR sweeps
-  double relaxation = 0.7;  ///< under-relaxation of each k-line solve
-  /// Wall control (P, Q, R at k = 0, updated from the k = 1 point's deviation from the wall
-  /// normal at the target first-cell spacing); off: P = Q = R = 0 (plain Winslow/Laplace).
+  int sweeps = 120;         ///< k-line SOR sweeps
+  double relaxation = 0.5;  ///< under-relaxation of each k-line solve
+  /// Wall control (sources P, Q, R from the wall, updated from the k = 1 point's miss of the
+  /// wall normal at the target first-cell spacing); off: none.
   bool wall_control = true;
   /// Thomas-Middlecoff sources from the initial grid at every interior point (keep its
   /// stretching along each grid line); off: only the wall control's sources.
   bool interior_sources = true;
   double max_interior_source = 1.0;  ///< |P_m| bound of those (kinked lines give spikes)
-  double control_relaxation = 0.2;   ///< share of the source correction applied per sweep
-  double control_decay = 0.5;        ///< sources at line k: wall value * exp(-decay (k - 1))
+  double control_relaxation = 1.0;   ///< share of the k = 1 point's miss added to C per sweep
+  double control_decay = 1.0;        ///< wall control at line k: f = exp(-decay (k - 1))
   RowKind h_min = RowKind::MirrorY, h_max = RowKind::MirrorZ;
   /// Per k (size nk, or empty: none): the share of the initial grid's own residual kept as a
   /// source there, so that where it is 1 the initial grid is a solution (held), fading to the
   /// Thomas-Middlecoff-sourced Poisson where it is 0.
   std::vector<double> hold;
+  /// Sweeps after `sweeps` over the k lines from the wall to polish_layers only (the grid above
+  /// them held): the wall control converges there without the outer field moving.
+  int polish_sweeps = 0, polish_layers = 0;
 };
 
 struct PoissonResult {

@@ -1,6 +1,7 @@
 // The O-O volume grid: marching from the wall along progressively smoothed normals (orthogonal,
 // exact first-cell height), blended into straight lines to a half-spheroid outer boundary, then
-// elliptic (Laplace) smoothing whose weight vanishes near the wall. Port side = mirrored starboard.
+// elliptic smoothing: Laplace whose weight vanishes near the wall, or the Poisson solver with wall
+// control functions (elliptic.cpp). Port side = mirrored starboard.
 #include "hullopt/grid/hull_grid.hpp"
 
 #include <algorithm>
@@ -10,6 +11,7 @@
 
 #include <fmt/format.h>
 
+#include "elliptic.hpp"
 #include "surface_grid.hpp"
 #include "volume_repair.hpp"
 
@@ -73,6 +75,12 @@ constexpr double kThickenReach = 30.0;  // d_c / y1: wall distance over which it
 // ring: the first k edges of one cell must keep similar lengths (unequal ones fail it again).
 constexpr int kSpreadRings = 5;
 constexpr double kSpreadKeep = 0.6;
+// Poisson step (GridSettings::elliptic): the marched grid held near the wall and the outer
+// boundary (s = d / d_min), fading to the free solve in between; wall-control polish sweeps.
+constexpr double kHoldWall[2] = {0.1, 0.4};
+constexpr double kHoldOuter[2] = {0.6, 0.9};
+constexpr int kPoissonPolishSweeps = 100;
+constexpr int kPolishLayers = 4;  // the wall control fades as exp(-(k - 1)): k 1-4 carry it
 
 // Wall distances d_0 = 0 < d_1 = y1 < ... < d_n = total: geometric growth, capped at h_cap while
 // d < d_cap (propeller refinement); the ratio is found by bisection.
@@ -473,9 +481,32 @@ HullGrid build_once(const nurbs::HullSurface& hull, const GridSettings& st, int 
       }
   }
 
-  // Elliptic smoothing: Laplace in index space, weight 0 within 2 % of the radius of the wall.
+  // Elliptic smoothing: Laplace in index space, weight 0 within 5 % of the radius of the wall,
+  // or the Poisson solver holding the marched first-cell spacing and orthogonality.
   const std::vector<Point3> algebraic = X;
-  for (int it = 0; it < st.smoothing_iterations; ++it) {
+  if (st.elliptic == EllipticMethod::Poisson) {
+    std::vector<double> spacing(nhalf);  // the marched (thickened) first-cell heights
+    for (std::size_t n = 0; n < nhalf; ++n) spacing[n] = (X[n + nhalf] - X[n]).norm();
+    detail::PoissonOptions po;
+    po.sweeps = st.poisson_sweeps;
+    po.polish_sweeps = kPoissonPolishSweeps;
+    // Held (the marched grid's own residual as source) up to s = d / d_min = 0.1 and from 0.9,
+    // faded by smoothsteps to the free Poisson solve between 0.4 and 0.6.
+    po.hold.resize(static_cast<std::size_t>(nk));
+    for (int k = 0; k < nk; ++k) {
+      const double s = d[static_cast<std::size_t>(k)] / d_min;
+      auto step = [](double t) {
+        t = std::clamp(t, 0.0, 1.0);
+        return t * t * (3.0 - 2.0 * t);
+      };
+      po.hold[static_cast<std::size_t>(k)] =
+          std::max(1.0 - step((s - kHoldWall[0]) / (kHoldWall[1] - kHoldWall[0])),
+                   step((s - kHoldOuter[0]) / (kHoldOuter[1] - kHoldOuter[0])));
+      if (k > 0 && k <= kPolishLayers && k < nk - 1 && s <= kHoldWall[0]) po.polish_layers = k;
+    }
+    detail::poisson_smooth(X, ni, nh, nk, spacing, po);
+  }
+  for (int it = 0; st.elliptic == EllipticMethod::Laplace && it < st.smoothing_iterations; ++it) {
     for (int k = 1; k < nk - 1; ++k) {
       const double s = d[static_cast<std::size_t>(k)] / d_min;
       const double w = s <= 0.05 ? 0.0 : 0.6 * std::min(1.0, (s - 0.05) / 0.2);

@@ -11,6 +11,14 @@ hullopt_test(test_grid_designs SOURCES test_grid_designs.cpp LIBS hullopt::gridg
 hullopt_test(test_grid_designs_full SOURCES test_grid_designs.cpp LIBS hullopt::gridgen
   LABELS gridgen slow)
 target_compile_definitions(test_grid_designs_full PRIVATE HULLOPT_DESIGN_BOX_FULL)
+# The same six designs (and, slow, the 36) with the Poisson elliptic step against the Laplace one.
+hullopt_test(test_grid_designs_poisson SOURCES test_grid_designs.cpp LIBS hullopt::gridgen
+  LABELS gridgen)
+target_compile_definitions(test_grid_designs_poisson PRIVATE HULLOPT_DESIGN_BOX_POISSON)
+hullopt_test(test_grid_designs_full_poisson SOURCES test_grid_designs.cpp LIBS hullopt::gridgen
+  LABELS gridgen slow)
+target_compile_definitions(test_grid_designs_full_poisson PRIVATE HULLOPT_DESIGN_BOX_POISSON
+  HULLOPT_DESIGN_BOX_FULL)
 # OpenFOAM polyMesh export, checked by an own reader and by OpenFOAM's checkMesh when installed.
 hullopt_test(test_openfoam SOURCES test_openfoam.cpp LIBS hullopt::gridgen LABELS gridgen)
 # The same factorial at the medium level (80 x 48 x 52 cells, the paper's optimization grid).

@@ -152,3 +152,30 @@ TEST(PoissonGrid, OrthogonalUniformBoxIsAFixedPoint) {
     EXPECT_LT(moved / 0.25, 1e-10) << "variant " << variant;
   }
 }
+
+// Hold sources (the initial grid's own residual, as the hull grid keeps its marched wall layers):
+// with hold 1 on every line and no wall control, the skewed annulus must stay exactly as it is;
+// with the wall control added it is still made orthogonal at the target spacing.
+TEST(PoissonGrid, HeldGridIsAFixedPointAndWallControlStillActs) {
+  const std::vector<V3> X0 = skewed_annulus();
+  const std::vector<double> target(static_cast<std::size_t>(kNi * kNh), kY1);
+  grid::detail::PoissonOptions opt;
+  opt.sweeps = 100;
+  opt.hold.assign(kNk, 1.0);
+  opt.wall_control = false;
+  std::vector<V3> X = X0;
+  grid::detail::poisson_smooth(X, kNi, kNh, kNk, target, opt);
+  double moved = 0.0;
+  for (std::size_t n = 0; n < X.size(); ++n) moved = std::max(moved, (X[n] - X0[n]).norm());
+  EXPECT_LT(moved / kY1, 1e-10);
+  opt.wall_control = true;
+  opt.sweeps = 400;
+  X = X0;
+  grid::detail::poisson_smooth(X, kNi, kNh, kNk, target, opt);
+  const WallFit after = wall_fit(X);
+  std::printf("held + wall control: angle %.2e deg, spacing error %.2e\n", after.max_angle_deg,
+              after.max_spacing_error);
+  EXPECT_LT(after.max_angle_deg, 0.1);
+  EXPECT_LT(after.max_spacing_error, 0.02);
+  EXPECT_EQ(failing_cells(X, kNi, kNh, kNk), 0u);
+}

@@ -63,6 +63,28 @@ int grid_designs(const std::vector<nurbs::Design>& designs) {
       EXPECT_GT(out.report.min_jacobian, 0.0);
       EXPECT_LE(out.report.max_expansion_ratio, settings.limits.max_expansion_ratio);
       ++built;
+#ifdef HULLOPT_DESIGN_BOX_POISSON
+      // The Poisson step against the default Laplace one on the same design: it must pass the
+      // gate with no worse wall angles and expansion; min Jacobians are printed (the wall
+      // control turns the first k edge onto the discrete normal, which moves the wall cells'
+      // corner Jacobians by ~1e-5).
+      grid::GridSettings ps = settings;
+      ps.elliptic = grid::EllipticMethod::Poisson;
+      const auto po = grid::generate_hull_grid(hull, ps);
+      const auto& a = out.report;
+      const auto& b = po.report;
+      EXPECT_TRUE(b.passed);
+      EXPECT_LE(b.max_wall_angle_deg, a.max_wall_angle_deg);
+      EXPECT_LE(b.mean_wall_angle_deg, a.mean_wall_angle_deg);
+      EXPECT_LE(b.max_expansion_ratio, a.max_expansion_ratio * (1.0 + 1e-9));
+      EXPECT_GT(b.min_jacobian, a.min_jacobian - 1e-4);
+      std::printf(
+          "%s: laplace | poisson: wall max %.4f | %.2e deg, mean %.5f | %.2e deg, max expansion "
+          "%.5f | %.5f, min Jacobian %.6f | %.6f\n",
+          name.c_str(), a.max_wall_angle_deg, b.max_wall_angle_deg, a.mean_wall_angle_deg,
+          b.mean_wall_angle_deg, a.max_expansion_ratio, b.max_expansion_ratio, a.min_jacobian,
+          b.min_jacobian);
+#endif
     } catch (const std::exception& e) {
       ADD_FAILURE() << e.what();
     }

@@ -37,6 +37,11 @@ struct CapLayout {
   friend bool operator==(const CapLayout&, const CapLayout&) = default;
 };
 
+/// The volume grid's elliptic step (docs/grid.md, "Volume grid and defaults", elliptic step): Laplace sweeps in index
+/// space switched off near the wall, or the Poisson solver with wall control functions that hold
+/// the marched first-cell spacing and orthogonality at the hull.
+enum class EllipticMethod { Laplace, Poisson };
+
 struct GridSettings {
   CellCounts cells = cell_counts(GridLevel::Medium);
   /// Unset: each cap's length is the shortest that works on this hull (from a short list) and
@@ -51,7 +56,9 @@ struct GridSettings {
   // Lpp behind the AP with `radius` Lpp half-axes in y and z.
   double upstream = 1.5, downstream = 2.0, radius = 1.5;
   std::optional<PropellerDisk> propeller;
+  EllipticMethod elliptic = EllipticMethod::Laplace;
   int smoothing_iterations = 60;  ///< elliptic (Laplace) sweeps over the outer part of the grid
+  int poisson_sweeps = 120;       ///< k-line SOR sweeps of the Poisson solver (+100 wall polish)
   QualityLimits limits;
 };
 
