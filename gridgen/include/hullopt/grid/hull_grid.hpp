@@ -37,9 +37,9 @@ struct CapLayout {
   friend bool operator==(const CapLayout&, const CapLayout&) = default;
 };
 
-/// The volume grid's elliptic step (docs/grid.md, "Volume grid and defaults", elliptic step): Laplace sweeps in index
-/// space switched off near the wall, or the Poisson solver with wall control functions that hold
-/// the marched first-cell spacing and orthogonality at the hull.
+/// The volume grid's elliptic step (docs/grid.md, "Volume grid and defaults", elliptic step):
+/// Laplace sweeps in index space switched off near the wall, or the Poisson solver with wall
+/// control functions that hold the marched first-cell spacing and orthogonality at the hull.
 enum class EllipticMethod { Laplace, Poisson };
 
 struct GridSettings {
