@@ -10,6 +10,7 @@
 #include <cmath>
 #include <limits>
 #include <string>
+#include <tuple>
 
 #include "hullopt/grid/structured_grid.hpp"
 #include "hullopt/nurbs/evaluate.hpp"
@@ -237,6 +238,70 @@ bool HullProjector::newton_lift(double y, double z, int patch, double& u, double
   return f <= 1e3 * tol;
 }
 
+bool HullProjector::newton_line(const Point3& r0, double c0, const Point3& r1, double c1, int patch,
+                                double& u, double& v) const {
+  // As newton_lift for the line {r0 · S = c0, r1 · S = c1} (r0, r1 unit and independent).
+  const auto& s = hull_->patches[static_cast<std::size_t>(patch)].surface;
+  const double tol = 1e-11 * std::max(1.0, hull_->lpp);
+  auto residual = [&](double uu, double vv) {
+    const Point3 p = nurbs::point(s, uu, vv);
+    return std::hypot(r0.dot(p) - c0, r1.dot(p) - c1);
+  };
+  double f = residual(u, v);
+  for (int it = 0; it < 60 && f > tol; ++it) {
+    const auto d = nurbs::derivatives(s, u, v, 1);
+    const double f0 = r0.dot(d.s) - c0, f1 = r1.dot(d.s) - c1;
+    const double a = r0.dot(d.su), b = r0.dot(d.sv), c = r1.dot(d.su), e = r1.dot(d.sv);
+    const double det = a * e - b * c;
+    if (!(std::abs(det) > 1e-300)) return false;
+    const double du = -(e * f0 - b * f1) / det, dv = -(a * f1 - c * f0) / det;
+    bool moved = false;
+    for (double lam = 1.0; lam > 1e-4; lam *= 0.5) {
+      const double nu = std::clamp(u + lam * du, s.u_min(), s.u_max()),
+                   nv = std::clamp(v + lam * dv, s.v_min(), s.v_max());
+      const double fn = residual(nu, nv);
+      if (fn < f) {
+        u = nu, v = nv, f = fn, moved = true;
+        break;
+      }
+    }
+    if (!moved) break;
+  }
+  return f <= 1e3 * tol;
+}
+
+std::optional<HullProjector::Hit> HullProjector::lift_line(const Point3& r0, double c0,
+                                                           const Point3& r1, double c1,
+                                                           const Point3& guess,
+                                                           const Hit* start) const {
+  auto accept = [&](int patch, double u, double v) -> std::optional<Hit> {
+    const auto& p = hull_->patches[static_cast<std::size_t>(patch)];
+    if (p.trimmed() && !nurbs::inside_trim(trims_[static_cast<std::size_t>(patch)], {u, v}))
+      return std::nullopt;
+    return Hit{nurbs::point(p.surface, u, v), normal(patch, u, v), patch, u, v};
+  };
+  const double reach = 0.02 * hull_->lpp;
+  if (start && start->patch >= 0) {
+    double u = start->u, v = start->v;
+    if (newton_line(r0, c0, r1, c1, start->patch, u, v))
+      if (auto h = accept(start->patch, u, v); h && std::abs(h->point.x() - guess.x()) < reach)
+        return h;
+  }
+  std::optional<Hit> best;
+  for (int idx : nearest_samples(guess)) {
+    const Sample& smp = samples_[static_cast<std::size_t>(idx)];
+    const auto& sf = hull_->patches[static_cast<std::size_t>(smp.patch)].surface;
+    const double eu = 0.02 * (sf.u_max() - sf.u_min()), ev = 0.02 * (sf.v_max() - sf.v_min());
+    double u = std::clamp(smp.u, sf.u_min() + eu, sf.u_max() - eu),
+           v = std::clamp(smp.v, sf.v_min() + ev, sf.v_max() - ev);
+    if (!newton_line(r0, c0, r1, c1, smp.patch, u, v)) continue;
+    if (auto h = accept(smp.patch, u, v); h && std::abs(h->point.x() - guess.x()) < 2.5 * reach)
+      if (!best || std::abs(h->point.x() - guess.x()) < std::abs(best->point.x() - guess.x()))
+        best = h;
+  }
+  return best;
+}
+
 bool HullProjector::newton_plane(const Point3& q, const Point3& n, int patch, double& u,
                                  double& v) const {
   // As newton_constrained with one constraint, for any plane through the x axis: S · n = 0 and
@@ -445,6 +510,28 @@ Chain chain_pieces(std::vector<Polyline2> pieces, double tol) {
     if (out.back().x() < tol && dmin > tol) break;
     Polyline2 piece = pieces[next];
     if (nrev) std::reverse(piece.begin(), piece.end());
+    // A piece that overlaps the chain's end by more than tol without lying within tol of it
+    // (KVLCC2's flat bottom running on under the bilge patch, which meets it tangentially) is
+    // joined at its point nearest the chain's end: from its end the chain would double back
+    // (a 28 mm zigzag at x 1.35 m, folding the wall quads of that station).
+    if (dmin > tol) {
+      std::size_t cut = 0;
+      double dcut = dmin;
+      Point2 at = piece.front();
+      for (std::size_t k = 1; k < piece.size(); ++k) {
+        const Point2 ab = piece[k] - piece[k - 1];
+        const double l2 = ab.squaredNorm();
+        const double t =
+            l2 > 0 ? std::clamp((out.back() - piece[k - 1]).dot(ab) / l2, 0.0, 1.0) : 0;
+        const Point2 q = piece[k - 1] + t * ab;
+        if (const double d = (q - out.back()).norm(); d < dcut) dcut = d, cut = k, at = q;
+      }
+      if (cut > 0 && dcut < 0.5 * dmin) {
+        piece.erase(piece.begin(), piece.begin() + static_cast<long>(cut));
+        piece.insert(piece.begin(), at);
+        dmin = dcut;
+      }
+    }
     // Overlap: the head of the next piece running back over the chain is dropped, so the joined
     // curve never doubles back (the resampling would put girth points on both strands).
     std::size_t first = 0;
@@ -576,7 +663,7 @@ CapTangle tangled_cap_quads(const SurfaceGrid& g, std::vector<char>* mark, int c
 SurfaceGrid make_surface_grid(const nurbs::HullSurface& hull, const HullProjector& projector,
                               int ni, int nh, std::optional<double> x_cluster, int cap_sweeps,
                               bool untangle_caps, const std::optional<CapLayout>& layout,
-                              CapRays cap_rays) {
+                              CapRays cap_rays, bool perspective_caps) {
   const double L = hull.lpp;
   const double tol = 1e-3 * L;  // chaining gap: trimmed multi-patch files leave small seams
   if (ni < 8 || nh < 4)
@@ -724,7 +811,55 @@ SurfaceGrid make_surface_grid(const nurbs::HullSurface& hull, const HullProjecto
   // land on the profile edge the way a closest-point projection lets it.
   std::vector<Point2> front(g.points.size(), Point2::Zero());
   std::vector<HullProjector::Hit> hits(g.points.size());
+  // A cap's view: frontal (along x, the default) or central from an inner point C = (xc, 0, zc)
+  // beyond the cap boundary (perspective caps, only for a cap the frontal view leaves tangled).
+  // The central image (a, b) = (d0 y / d, zc + d0 (z - zc) / d), d = sdir (xc - x) the depth
+  // from C and d0 that of the boundary station, so the boundary section is its own image.
+  struct View {
+    bool central = false;
+    double xc = 0.0, zc = 0.0, d0 = 1.0, sdir = 1.0;
+  };
+  std::array<View, 2> views{};
+  auto view_of = [&](int i) -> const View& { return views[i <= nb ? 0 : 1]; };
+  auto image = [](const View& v, const Point3& p) {
+    if (!v.central) return Point2(p.y(), p.z());
+    const double d = v.sdir * (v.xc - p.x());
+    return Point2(v.d0 * p.y() / d, v.zc + v.d0 * (p.z() - v.zc) / d);
+  };
+  // Central lift of image f: the hull on the ray from C (a waterline point: on z = 0 at the x
+  // its b gives); frontal lifts below.
+  auto put_central = [&](int i, int h, Point2 f, double x_guess) {
+    const View& v = view_of(i);
+    const std::size_t n = static_cast<std::size_t>(i + ni * h);
+    const HullProjector::Hit* start = hits[n].patch >= 0 ? &hits[n] : nullptr;
+    if (h == 0) f.x() = 0.0;
+    std::optional<HullProjector::Hit> hit;
+    Point3 guess;
+    if (h == nh - 1) {
+      const double d = -v.zc * v.d0 / std::max(f.y() - v.zc, 1e-9 * L);
+      const double x = v.xc - v.sdir * d;
+      guess = {x, std::max(g.at(i, h).y(), 0.0), 0.0};
+      hit = projector.lift_line({1, 0, 0}, x, {0, 0, 1}, 0.0, guess, start);
+    } else {
+      const double d = v.sdir * (v.xc - x_guess);
+      guess = {x_guess, f.x() * d / v.d0, v.zc + (f.y() - v.zc) * d / v.d0};
+      Point3 r0(f.x() * v.sdir, v.d0, 0.0), r1((f.y() - v.zc) * v.sdir, 0.0, v.d0);
+      const double c0 = f.x() * v.sdir * v.xc, c1 = v.d0 * v.zc + (f.y() - v.zc) * v.sdir * v.xc;
+      const double n0 = r0.norm(), n1 = r1.norm();
+      hit = projector.lift_line(r0 / n0, c0 / n0, r1 / n1, c1 / n1, guess, start);
+    }
+    if (!hit) {
+      put(i, h, guess);
+    } else {
+      if (h == 0) hit->point.y() = 0.0;
+      if (h == nh - 1) hit->point.z() = 0.0;
+      hits[n] = *hit;
+      set(i, h, *hit);
+    }
+    front[n] = h == nh - 1 || !hit ? image(v, g.points[n]) : f;
+  };
   auto put_front = [&](int i, int h, Point2 f, double x_guess) {
+    if (view_of(i).central) return put_central(i, h, f, x_guess);
     const std::size_t n = static_cast<std::size_t>(i + ni * h);
     if (h == 0) f.x() = 0.0;
     if (h == nh - 1) f.y() = 0.0;
@@ -749,11 +884,28 @@ SurfaceGrid make_surface_grid(const nurbs::HullSurface& hull, const HullProjecto
         for (int h = 0; h < nh; ++h) {
           g.points[static_cast<std::size_t>(i + ni * h)] = cap.pole;
           g.normals[static_cast<std::size_t>(i + ni * h)] = Point3(is_bow ? -1.0 : 1.0, 0.0, 0.0);
+          front[static_cast<std::size_t>(i + ni * h)] = image(views[is_bow ? 0 : 1], cap.pole);
         }
         continue;
       }
       const double s = static_cast<double>(q) / n;
+      const View& v = views[is_bow ? 0 : 1];
       for (int h = 0; h < nh; ++h) {
+        if (v.central && q < n) {
+          // Image rays from the pole's image, bent (quadratically in h) onto the waterline's
+          // image: a straight image ray is the image of a 3D chord, outside a hollow waterline.
+          const Point2 p0 = image(v, cap.pole);
+          const int ip = is_bow ? q - 1 : ni - q;  // the previous ring seeds the lift
+          if (h == 0)
+            put_central(i, nh - 1, p0 + s * (cap.boundary.back() - p0), g.at(ip, nh - 1).x());
+          const Point2 shift = front[static_cast<std::size_t>(i + ni * (nh - 1))] -
+                               (p0 + s * (cap.boundary.back() - p0));
+          const double w = std::pow(static_cast<double>(h) / (nh - 1), 2);
+          if (h < nh - 1)
+            put_central(i, h, p0 + s * (cap.boundary[static_cast<std::size_t>(h)] - p0) + w * shift,
+                        g.at(ip, h).x());
+          continue;
+        }
         const Point2 yz = s * cap.boundary[static_cast<std::size_t>(h)];
         if (q == n) {  // the boundary station is the x-section itself
           put_section(i, h, {cap.x_boundary, yz.x(), yz.y()});
@@ -783,10 +935,12 @@ SurfaceGrid make_surface_grid(const nurbs::HullSurface& hull, const HullProjecto
   auto cap_rows = [&](int pass) {
     return pass == 0 ? std::pair{1, nb - 1} : std::pair{ni - na, ni - 2};
   };
+  int active = 3;  // caps smoothed (1 bow, 2 stern): one cap alone when it is laid out again
   const double tiny = 1e-12 * L;
   auto laplace = [&](int sweeps) {
     for (int sweep = 0; sweep < sweeps; ++sweep)
       for (int pass = 0; pass < 2; ++pass) {
+        if (!(active & (1 << pass))) continue;
         const auto [i0, i1] = cap_rows(pass);
         for (int i = i0; i <= i1; ++i)
           for (int h = 0; h < nh; ++h) {
@@ -847,6 +1001,7 @@ SurfaceGrid make_surface_grid(const nurbs::HullSurface& hull, const HullProjecto
   // in the frontal plane, so evening it out keeps it straight and the frontal quads valid.
   auto even_girths = [&] {
     for (int pass = 0; pass < 2; ++pass) {
+      if (!(active & (1 << pass))) continue;
       const auto [i0, i1] = cap_rows(pass);
       for (int i = i0; i <= i1; ++i) {
         std::vector<std::pair<int, int>> ids;
@@ -857,7 +1012,7 @@ SurfaceGrid make_surface_grid(const nurbs::HullSurface& hull, const HullProjecto
   };
   auto even_rays = [&] {
     for (int pass = 0; pass < 2; ++pass)
-      for (int h = 0; h < nh; ++h) {
+      for (int h = 0; h < nh && (active & (1 << pass)); ++h) {
         std::vector<std::pair<int, int>> ids;
         if (pass == 0)
           for (int i = 0; i <= nb; ++i) ids.emplace_back(i, h);
@@ -881,7 +1036,7 @@ SurfaceGrid make_surface_grid(const nurbs::HullSurface& hull, const HullProjecto
     const auto front0 = front;
     for (int sweep = 0; sweep <= kUntangleSweeps; ++sweep) {
       std::fill(mark.begin(), mark.end(), 0);
-      const CapTangle t = tangled_cap_quads(g, &mark);
+      const CapTangle t = tangled_cap_quads(g, &mark, active);
       // Started only by a reflex corner; then on until no corner is poor. Kept only when no
       // corner is left reflex (KCS's bow cap and KVLCC2's at medium size are not cured this
       // way and stay as they were).
@@ -892,6 +1047,7 @@ SurfaceGrid make_surface_grid(const nurbs::HullSurface& hull, const HullProjecto
         return false;
       }
       for (int pass = 0; pass < 2; ++pass) {
+        if (!(active & (1 << pass))) continue;
         const auto [i0, i1] = cap_rows(pass);
         for (int i = i0; i <= i1; ++i)
           for (int h = 1; h + 1 < nh; ++h) {
@@ -904,7 +1060,7 @@ SurfaceGrid make_surface_grid(const nurbs::HullSurface& hull, const HullProjecto
             if (!hit || !(hit->point.y() > 0.0) || hit->point.z() > 0.0) continue;
             hits[n] = *hit;
             set(i, h, *hit);
-            front[n] = Point2(hit->point.y(), hit->point.z());
+            front[n] = image(view_of(i), hit->point);
           }
       }
     }
@@ -912,12 +1068,15 @@ SurfaceGrid make_surface_grid(const nurbs::HullSurface& hull, const HullProjecto
   };
   // Rays and girths evened out in turn (3D arc length), then the weighted Laplace and the girths
   // once more.
-  for (int round = 0; round < 3; ++round) {
-    even_rays();
+  auto even_caps = [&] {
+    for (int round = 0; round < 3; ++round) {
+      even_rays();
+      even_girths();
+    }
+    laplace(cap_sweeps);
     even_girths();
-  }
-  laplace(cap_sweeps);
-  even_girths();
+  };
+  even_caps();
   // Surface rays (CapRays; meant for a cap that the frontal lift leaves with reflex quads after
   // the untangling: KCS's bow, where the bulb lies ahead of and below the pole, so that the profile
   // x(z) is double-valued and no (y, z) grid lifted along x is one-to-one). Each ray is traced on
@@ -1100,6 +1259,65 @@ SurfaceGrid make_surface_grid(const nurbs::HullSurface& hull, const HullProjecto
     return true;
   };
   const bool frontal_ok = !untangle_caps || untangle();
+  // Perspective caps: a cap that the untangling leaves with reflex quads (KCS's bow and
+  // KVLCC2's at medium size, where the bulb ahead of and below the pole hides the neck behind it
+  // from ahead, so no frontal grid lifted along x is one-to-one there) is laid out again in
+  // central views from inner points C = (x_boundary + k reach, 0, f z_tip) beyond its boundary,
+  // z_tip the height of the hull's extreme point (the bulb tip): seen from below, the neck
+  // (facing aft and up) faces away from C. 16 candidates (f 1, 0.5, 0.25, 0.1; k 4, 2, 1, 0.5),
+  // each as laid out and, if that has no reflex quad, smoothed; the cap is replaced only by one
+  // without reflex quads (the frontal cap stays otherwise, KVLCC2's stern at medium size). The caps
+  // of the generated parents and of the design box never get here (no reflex cap quad,
+  // docs/grid.md).
+  if (!frontal_ok && perspective_caps)
+    for (int c = 0; c < 2; ++c) {
+      const int mask = 1 << c;
+      const bool is_bow = c == 0;
+      if (tangled_cap_quads(g, nullptr, mask).reflex == 0) continue;
+      const Cap& cap = is_bow ? bow : stern;
+      const double x_end = is_bow ? xmin : xmax, sdir = is_bow ? 1.0 : -1.0;
+      const double reach = std::abs(cap.x_boundary - x_end);
+      // Height of the extreme point: mean z of the section just inside it, at least 0.02 Lpp
+      // under the waterplane (the waterline's image needs z_c < 0).
+      double z_tip = 0.0;
+      int cnt = 0;
+      for (const auto& pl : section_pieces(hull, trims, x_end + sdir * 2e-3 * L))
+        for (const Point2& q : pl) z_tip += q.y(), ++cnt;
+      z_tip = cnt > 0 ? std::min(z_tip / cnt, -0.02 * L) : -0.02 * L;
+      auto state = std::tuple{g.points, g.normals, hits, front, views};
+      // Each view as laid out (straight image rays) and after the evening out and untangling:
+      // only a cap without reflex quads replaces the frontal one; the fewest poor quads win,
+      // a smoothed cap (even 3D spacing: smaller expansion ratios) before a raw one.
+      int best_score = std::numeric_limits<int>::max();
+      active = mask;
+      auto consider = [&](bool smoothed) {
+        const CapTangle t = tangled_cap_quads(g, nullptr, mask);
+        if (t.reflex > 0) return;
+        if (const int score = 2 * t.poor + (smoothed ? 0 : 1); score < best_score) {
+          best_score = score;
+          state = std::tuple{g.points, g.normals, hits, front, views};
+        }
+      };
+      for (double zf : {1.0, 0.5, 0.25, 0.1})
+        for (double k : {4.0, 2.0, 1.0, 0.5}) {
+          if (best_score == 0) break;
+          views[static_cast<std::size_t>(c)] = {true, cap.x_boundary + sdir * k * reach, zf * z_tip,
+                                                k * reach, sdir};
+          const int n = is_bow ? nb : na;
+          for (int q = 1; q < n; ++q)
+            for (int h = 0; h < nh; ++h)
+              hits[static_cast<std::size_t>((is_bow ? q : ni - 1 - q) + ni * h)].patch = -1;
+          fill_cap(cap, is_bow);
+          consider(false);
+          // Smoothed only from a valid layout (it rarely cures one, and costs most).
+          if (tangled_cap_quads(g, nullptr, mask).reflex > 0) continue;
+          even_caps();
+          (void)untangle();
+          consider(true);
+        }
+      std::tie(g.points, g.normals, hits, front, views) = state;
+      active = 3;
+    }
   if (cap_rays == CapRays::Always || (cap_rays == CapRays::WhereFrontalFails && !frontal_ok))
     for (int c = 0; c < 2; ++c) {
       const int mask = c == 0 ? 1 : 2;

@@ -36,6 +36,13 @@ class HullProjector {
   /// profile edge). `start` (a previous hit) is tried first. Empty when no Newton solve converges.
   [[nodiscard]] std::optional<Hit> lift(double y, double z, double x_guess,
                                         const Hit* start = nullptr) const;
+  /// The hull point S on the line {r0 · S = c0, r1 · S = c1} nearest in x to guess.x(): lift()
+  /// for any line (the perspective caps view the hull along rays from an inner point). Newton
+  /// from `start` first (kept within 0.02 Lpp of the guess), then from the samples nearest the
+  /// guess (within 0.05 Lpp). Empty when none converges.
+  [[nodiscard]] std::optional<Hit> lift_line(const Point3& r0, double c0, const Point3& r1,
+                                             double c1, const Point3& guess,
+                                             const Hit* start = nullptr) const;
   /// Closest point to q on the curve hull ∩ {p · n = 0} (n unit, a plane through the origin of
   /// (y, z), i.e. containing the x axis), Newton from `start` first, then from the nearest
   /// samples; only solutions within `reach` of q count. Empty when none converges.
@@ -55,6 +62,8 @@ class HullProjector {
   [[nodiscard]] bool newton_plane(const Point3& q, const Point3& n, int patch, double& u,
                                   double& v) const;
   [[nodiscard]] bool newton_lift(double y, double z, int patch, double& u, double& v) const;
+  [[nodiscard]] bool newton_line(const Point3& r0, double c0, const Point3& r1, double c1,
+                                 int patch, double& u, double& v) const;
   [[nodiscard]] bool newton_constrained(const Point3& q, int patch, double& u, double& v, bool y0,
                                         bool z0) const;
   [[nodiscard]] std::vector<int> nearest_samples(const Point3& q) const;
@@ -70,7 +79,8 @@ struct Chain {
 };
 
 /// Joins the section pieces of one station into one curve from the keel to the waterline:
-/// pieces covered by a longer one (within tol) are dropped, overlapping heads trimmed, gaps
+/// pieces covered by a longer one (within tol) are dropped, overlapping heads trimmed, a piece
+/// running on past the chain's end (tangent, farther than tol) joined at its nearest point, gaps
 /// bridged (the largest reported), a flat bottom stopping short of y = 0 (up to 20 tol) closed.
 Chain chain_pieces(std::vector<Polyline2> pieces, double tol);
 
@@ -102,12 +112,15 @@ enum class CapRays {
 /// cap_sweeps: weighted Laplace sweeps of the caps in their frontal coordinates (and of the cap
 /// boundary stations on the surface). untangle_caps: the 3D untangling of cap quads with a
 /// reflex corner (off only to test that it acts only where needed). layout: the caps' cells
-/// along i and lengths to use (zero entries: chosen from the hull).
+/// along i and lengths to use (zero entries: chosen from the hull). perspective_caps: a cap
+/// that the untangling leaves with reflex quads is laid out again in central views from inner
+/// points beyond its boundary and replaced by the best one without reflex quads (off only to
+/// test the frontal cap; docs/grid.md, "Perspective caps").
 SurfaceGrid make_surface_grid(const nurbs::HullSurface& hull, const HullProjector& projector,
                               int ni, int nh, std::optional<double> x_cluster, int cap_sweeps = 12,
                               bool untangle_caps = true,
                               const std::optional<CapLayout>& layout = std::nullopt,
-                              CapRays cap_rays = CapRays::Off);
+                              CapRays cap_rays = CapRays::Off, bool perspective_caps = true);
 
 struct CapTangle {
   int reflex = 0;  ///< cap quads with a straight or reflex corner in 3D

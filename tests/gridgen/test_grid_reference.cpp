@@ -8,6 +8,7 @@
 #include <limits>
 
 #include "hullopt/grid/hull_grid.hpp"
+#include "hullopt/grid/quality.hpp"
 #include "hullopt/iges/iges.hpp"
 #include "hullopt/nurbs/frame.hpp"
 #include "hullopt/nurbs/project.hpp"
@@ -78,10 +79,13 @@ TEST(SharedHullKcs, SurfaceRayBowCapHasFewerReflexQuadsThanTheFrontalCap) {
   const auto counts = grid::cell_counts(grid::GridLevel::Coarse);
   const int ni = counts.i + 1, nh = counts.j / 2 + 1;
   const grid::detail::HullProjector projector(hull);
-  const auto frontal = grid::detail::make_surface_grid(hull, projector, ni, nh, std::nullopt);
+  // Both without the perspective caps (which leave no reflex bow quad to compare).
+  const auto frontal =
+      grid::detail::make_surface_grid(hull, projector, ni, nh, std::nullopt, 12, true, std::nullopt,
+                                      grid::detail::CapRays::Off, false);
   const auto rays =
       grid::detail::make_surface_grid(hull, projector, ni, nh, std::nullopt, 12, true, std::nullopt,
-                                      grid::detail::CapRays::WhereFrontalFails);
+                                      grid::detail::CapRays::WhereFrontalFails, false);
   const int before = grid::detail::tangled_cap_quads(frontal, nullptr, 1).reflex;
   const int after = grid::detail::tangled_cap_quads(rays, nullptr, 1).reflex;
   EXPECT_GT(before, 0) << "the frontal bow cap is no longer tangled";
@@ -203,3 +207,87 @@ INSTANTIATE_TEST_SUITE_P(KvlccAndKcs, SharedHulls,
                                            Reference{"kcs/ship_kcs.igs", 0.3418}));
 
 }  // namespace
+
+// The bow caps of both shared hulls (KCS coarse, KVLCC2 medium): the bulb ahead of and below the
+// pole hides the neck from ahead, so the frontal cap keeps reflex quads after the untangling.
+// Laid out again in a central view from a point inside the hull beyond the cap boundary at the
+// bulb tip's height (perspective caps, docs/grid.md), the bow cap has no reflex quad, its points
+// lie on the NURBS, and no wall-layer cell over the bow cap (and one station beyond) is
+// non-positive. The whole grids still fail the gate at their sterns (docs/grid.md).
+// (Plain tests, not parametrised: a parameter holding a pointer gets an address in its ctest
+// name, which differs from run to run.)
+static void check_perspective_bow_cap(const Reference& ref, grid::GridLevel level) {
+  const auto path = std::filesystem::path(HULLOPT_SHARED_DIR) / "reference/hulls" / ref.file;
+  if (!std::filesystem::exists(path))
+    GTEST_SKIP() << path << " not found: the shared reference hulls are not checked out";
+  const auto hull = ship_frame_hull(path, ref.draft);
+  const auto counts = grid::cell_counts(level);
+  const int ni = counts.i + 1, nh = counts.j / 2 + 1;
+  const grid::detail::HullProjector projector(hull);
+  const auto frontal =
+      grid::detail::make_surface_grid(hull, projector, ni, nh, std::nullopt, 12, true, std::nullopt,
+                                      grid::detail::CapRays::Off, false);
+  const auto sg = grid::detail::make_surface_grid(hull, projector, ni, nh, std::nullopt);
+  EXPECT_GT(grid::detail::tangled_cap_quads(frontal, nullptr, 1).reflex, 0)
+      << "the frontal bow cap is no longer tangled";
+  EXPECT_EQ(grid::detail::tangled_cap_quads(sg, nullptr, 1).reflex, 0);
+  const double L = hull.lpp;
+  int moved = 0;
+  double keel_off = 0.0;
+  for (int i = 1; i < sg.bow_cap; ++i)
+    for (int h = 0; h < nh; ++h) {
+      const auto& p = sg.at(i, h);
+      if ((p - frontal.at(i, h)).norm() > 0.0) ++moved;
+      double d = std::numeric_limits<double>::infinity();
+      for (const auto& patch : hull.patches)
+        d = std::min(d, nurbs::project(patch.surface, p).distance);
+      // The keel row is on y = 0 exactly; where the trimmed faces stop short of the centreplane
+      // (KVLCC2's bulb: 8 mm at station 5 at medium size, KCS's stem 2.4e-5 m) it is the
+      // constrained projection's point, as in the frontal cap: not on the NURBS there.
+      if (h == 0) {
+        EXPECT_EQ(p.y(), 0.0);
+        keel_off = std::max(keel_off, d);
+        continue;
+      }
+      EXPECT_LT(d, 1e-6 * L) << "station " << i << " girth point " << h;
+      if (h + 1 == nh) {
+        EXPECT_EQ(p.z(), 0.0);
+      } else {
+        EXPECT_LE(p.z(), 0.0);
+      }
+      if (h > 0 && h + 1 < nh) {
+        EXPECT_GT(p.y(), 0.0) << "station " << i << " girth point " << h;
+      }
+    }
+  EXPECT_GT(moved, 0);
+  grid::GridSettings st;
+  st.cells = counts;
+  const auto g = grid::build_hull_grid_unchecked(hull, st);
+  // The wall layer (k = 0, 1) from the bow pole to one station beyond the cap boundary.
+  grid::StructuredGrid wall;
+  wall.ni = sg.bow_cap + 2;
+  wall.nj = g.grid.nj;
+  wall.nk = 2;
+  for (int k = 0; k < 2; ++k)
+    for (int j = 0; j < wall.nj; ++j)
+      for (int i = 0; i < wall.ni; ++i) wall.points.push_back(g.grid.point(i, j, k));
+  for (int s = 0; s < 6; ++s) wall.fill_tags(static_cast<grid::Side>(s), grid::Boundary::Interior);
+  wall.fill_tags(grid::Side::IMin, grid::Boundary::Polar);
+  const auto r = grid::assess_quality(wall);
+  EXPECT_EQ(r.negative_cells, 0u) << (r.failures.empty() ? "" : r.failures.front());
+  EXPECT_GT(r.min_jacobian, 0.0);
+  std::printf(
+      "%s: bow cap reflex quads %d -> 0 (keel row up to %.2e m off the NURBS); bow wall layer "
+      "min Jacobian %.3f; whole grid %zu non-positive cells, min Jacobian %.3f, max expansion "
+      "%.1f\n",
+      ref.file, grid::detail::tangled_cap_quads(frontal, nullptr, 1).reflex, keel_off,
+      r.min_jacobian, g.report.negative_cells, g.report.min_jacobian, g.report.max_expansion_ratio);
+}
+
+TEST(SharedHullKcs, PerspectiveBowCapHasNoReflexQuadAndAPositiveWallLayerAtCoarse) {
+  check_perspective_bow_cap({"kcs/ship_kcs.igs", 0.3418}, grid::GridLevel::Coarse);
+}
+
+TEST(SharedHullKvlcc2, PerspectiveBowCapHasNoReflexQuadAndAPositiveWallLayerAtMedium) {
+  check_perspective_bow_cap({"kvlcc2/ship_kvlcc2.igs", 0.3586}, grid::GridLevel::Medium);
+}

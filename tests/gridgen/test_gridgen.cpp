@@ -394,6 +394,27 @@ TEST(SectionChain, FlatBottomShortOfTheCentreplaneIsClosedHorizontally) {
   EXPECT_FALSE(grid::detail::chain_pieces({side, bottom}, tol).ok);
 }
 
+TEST(SectionChain, BottomRunningOnUnderATangentBilgeIsJoinedWhereTheyMeet) {
+  // KVLCC2 at x = 1.35 m: the flat-bottom piece (coarse, 9 points) runs 29 mm on under the
+  // bilge piece, which leaves it tangentially, so no point of either lies within tol of the
+  // other's end. Joined at the bottom's end the chain doubled back over those 29 mm.
+  const double pi = std::numbers::pi, tol = 1e-3, r = 0.07, y0 = 0.431;
+  grid::detail::Polyline2 bottom, bilge;
+  for (int k = 0; k <= 8; ++k) bottom.emplace_back(0.46 * k / 8, -1.0);
+  for (int k = 0; k <= 40; ++k) {
+    const double a = 0.5 * pi * k / 40;
+    bilge.emplace_back(y0 + r * std::sin(a), -1.0 + r * (1.0 - std::cos(a)));
+  }
+  bilge.emplace_back(y0 + r, 0.0);
+  const auto c = grid::detail::chain_pieces({bilge, bottom}, tol);
+  ASSERT_TRUE(c.ok);
+  EXPECT_EQ(c.points.front(), nurbs::Point2(0.0, -1.0));
+  for (std::size_t k = 1; k < c.points.size(); ++k)
+    EXPECT_GE(c.points[k].x(), c.points[k - 1].x() - 1e-12) << "girth runs back at " << k;
+  EXPECT_NEAR(arc_length(c.points), y0 + 0.5 * pi * r + (1.0 - r), 2e-3);
+  EXPECT_LE(c.max_gap, tol);
+}
+
 TEST(SurfaceGrid, PointsLieOnTheNurbsWithinOneMillionthLpp) {
   const auto& hull = parent(0.0);
   const grid::detail::HullProjector projector(hull);
