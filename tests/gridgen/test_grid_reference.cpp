@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <limits>
+#include <string>
 
 #include "hullopt/grid/hull_grid.hpp"
 #include "hullopt/grid/quality.hpp"
@@ -204,7 +205,13 @@ TEST(SharedHullKvlcc2, SternCapUntangledAndCoarseGridPassesTheGate) {
 
 INSTANTIATE_TEST_SUITE_P(KvlccAndKcs, SharedHulls,
                          ::testing::Values(Reference{"kvlcc2/ship_kvlcc2.igs", 0.3586},
-                                           Reference{"kcs/ship_kcs.igs", 0.3418}));
+                                           Reference{"kcs/ship_kcs.igs", 0.3418}),
+                         // Named by the hull's folder (kvlcc2, kcs): the default name is the
+                         // struct's bytes, a pointer among them.
+                         [](const ::testing::TestParamInfo<Reference>& param_info) {
+                           const std::string file = param_info.param.file;
+                           return file.substr(0, file.find('/'));
+                         });
 
 }  // namespace
 
