@@ -901,9 +901,16 @@ SurfaceGrid make_surface_grid(const nurbs::HullSurface& hull, const HullProjecto
           const Point2 shift = front[static_cast<std::size_t>(i + ni * (nh - 1))] -
                                (p0 + s * (cap.boundary.back() - p0));
           const double w = std::pow(static_cast<double>(h) / (nh - 1), 2);
-          if (h < nh - 1)
+          // Stern: the keel point is lifted last, seeded by its ring's first girth point, so
+          // that it lands on the same sheet (KCS: the sternpost, the ray's first crossing from
+          // C) and not on the counter above the aperture, which the pole's seed picks: a keel
+          // point 8 mm from the pole next to girth points 0.3 m away, whose wall cells are flat.
+          const bool keel_last = !is_bow;
+          if (h < nh - 1 && !(keel_last && h == 0))
             put_central(i, h, p0 + s * (cap.boundary[static_cast<std::size_t>(h)] - p0) + w * shift,
                         g.at(ip, h).x());
+          if (keel_last && h == nh - 1)
+            put_central(i, 0, p0 + s * (cap.boundary[0] - p0), g.at(i, 1).x());
           continue;
         }
         const Point2 yz = s * cap.boundary[static_cast<std::size_t>(h)];

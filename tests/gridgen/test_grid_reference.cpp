@@ -298,3 +298,54 @@ TEST(SharedHullKcs, PerspectiveBowCapHasNoReflexQuadAndAPositiveWallLayerAtCoars
 TEST(SharedHullKvlcc2, PerspectiveBowCapHasNoReflexQuadAndAPositiveWallLayerAtMedium) {
   check_perspective_bow_cap({"kvlcc2/ship_kvlcc2.igs", 0.3586}, grid::GridLevel::Medium);
 }
+
+// KCS's stern cap (perspective view): the keel point of the ring next to the stern pole used to
+// be lifted onto the counter above the aperture (seeded by the pole: 8 mm from the pole at
+// coarse while its girth neighbour was 0.30 m away), and the two wall cells on that sliver came
+// out flat (scaled Jacobian -0.0013). Seeded by its own ring's first girth point it lands on the
+// sternpost as its neighbours do: no wall-layer cell of the whole grid is non-positive, and the
+// keel point is as far from the pole as its girth neighbour (within a factor 2). The grids
+// still fail the gate off the wall and on expansion (docs/grid.md).
+static void check_kcs_stern_wall_layer(grid::GridLevel level) {
+  const auto path = std::filesystem::path(HULLOPT_SHARED_DIR) / "reference/hulls/kcs/ship_kcs.igs";
+  if (!std::filesystem::exists(path))
+    GTEST_SKIP() << path << " not found: the shared reference hulls are not checked out";
+  const auto hull = ship_frame_hull(path, 0.3418);
+  const auto counts = grid::cell_counts(level);
+  const int ni = counts.i + 1, nh = counts.j / 2 + 1;
+  const grid::detail::HullProjector projector(hull);
+  const auto sg = grid::detail::make_surface_grid(hull, projector, ni, nh, std::nullopt);
+  const auto& pole = sg.at(ni - 1, 0);
+  const double keel = (sg.at(ni - 2, 0) - pole).norm(), girth = (sg.at(ni - 2, 1) - pole).norm();
+  EXPECT_GT(keel, 0.5 * girth) << "keel " << keel << " m, girth neighbour " << girth << " m";
+  EXPECT_LT(keel, 2.0 * girth) << "keel " << keel << " m, girth neighbour " << girth << " m";
+  grid::GridSettings st;
+  st.cells = counts;
+  const auto g = grid::build_hull_grid_unchecked(hull, st);
+  grid::StructuredGrid wall;  // the wall layer (k = 0, 1) of the whole grid
+  wall.ni = g.grid.ni;
+  wall.nj = g.grid.nj;
+  wall.nk = 2;
+  for (int k = 0; k < 2; ++k)
+    for (int j = 0; j < wall.nj; ++j)
+      for (int i = 0; i < wall.ni; ++i) wall.points.push_back(g.grid.point(i, j, k));
+  for (int s = 0; s < 6; ++s) wall.fill_tags(static_cast<grid::Side>(s), grid::Boundary::Interior);
+  wall.fill_tags(grid::Side::IMin, grid::Boundary::Polar);
+  wall.fill_tags(grid::Side::IMax, grid::Boundary::Polar);
+  const auto r = grid::assess_quality(wall);
+  EXPECT_EQ(r.negative_cells, 0u) << (r.failures.empty() ? "" : r.failures.front());
+  EXPECT_GT(r.min_jacobian, 0.0);
+  std::printf(
+      "KCS: stern pole ring keel %.3f m / girth neighbour %.3f m from the pole; wall layer min "
+      "Jacobian %.4f; whole grid %zu non-positive cells, min Jacobian %.4f, max expansion %.1f\n",
+      keel, girth, r.min_jacobian, g.report.negative_cells, g.report.min_jacobian,
+      g.report.max_expansion_ratio);
+}
+
+TEST(SharedHullKcs, SternPoleRingKeelOnTheSternpostAndAPositiveWallLayerAtCoarse) {
+  check_kcs_stern_wall_layer(grid::GridLevel::Coarse);
+}
+
+TEST(SharedHullKcs, SternPoleRingKeelOnTheSternpostAndAPositiveWallLayerAtMedium) {
+  check_kcs_stern_wall_layer(grid::GridLevel::Medium);
+}
