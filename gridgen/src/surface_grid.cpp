@@ -930,6 +930,21 @@ SurfaceGrid make_surface_grid(const nurbs::HullSurface& hull, const HullProjecto
         put_front(i, h, yz, 0.5 * (cap.xs[lo] + cap.xs[hi]));
       }
     }
+    // Stern keel row: a keel point that repeats its pole-side neighbour (both lifts converged
+    // to a corner of the profile, KCS medium's skeg foot) is put half way to its other
+    // neighbour, on the profile (constrained projection), so no keel edge has zero length.
+    if (!is_bow && views[1].central)
+      for (int q = 1; q < n; ++q) {
+        const int i = ni - 1 - q;
+        if ((g.at(i, 0) - g.at(i + 1, 0)).norm() >= 1e-3 * L) continue;
+        const Point3 mid = 0.5 * (g.at(i, 0) + g.at(i - 1, 0));
+        HullProjector::Hit hk = projector.project_constrained(mid, true, false);
+        hk.point.y() = 0.0;
+        if ((hk.point - mid).norm() > tol) continue;
+        hits[static_cast<std::size_t>(i)] = hk;
+        set(i, 0, hk);
+        front[static_cast<std::size_t>(i)] = image(views[1], hk.point);
+      }
   };
   fill_cap(bow, true);
   fill_cap(stern, false);

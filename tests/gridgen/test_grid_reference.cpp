@@ -303,8 +303,9 @@ TEST(SharedHullKvlcc2, PerspectiveBowCapHasNoReflexQuadAndAPositiveWallLayerAtMe
 // be lifted onto the counter above the aperture (seeded by the pole: 8 mm from the pole at
 // coarse while its girth neighbour was 0.30 m away), and the two wall cells on that sliver came
 // out flat (scaled Jacobian -0.0013). Seeded by its own ring's first girth point it lands on the
-// sternpost as its neighbours do: no wall-layer cell of the whole grid is non-positive, and the
-// keel point is as far from the pole as its girth neighbour (within a factor 2). The grids
+// sternpost as its neighbours do: no wall-layer cell of the whole grid is non-positive, the
+// keel point is as far from the pole as its girth neighbour (within a factor 2), and no two
+// keel points of the cap coincide. The grids
 // still fail the gate off the wall and on expansion (docs/grid.md).
 static void check_kcs_stern_wall_layer(grid::GridLevel level) {
   const auto path = std::filesystem::path(HULLOPT_SHARED_DIR) / "reference/hulls/kcs/ship_kcs.igs";
@@ -319,6 +320,12 @@ static void check_kcs_stern_wall_layer(grid::GridLevel level) {
   const double keel = (sg.at(ni - 2, 0) - pole).norm(), girth = (sg.at(ni - 2, 1) - pole).norm();
   EXPECT_GT(keel, 0.5 * girth) << "keel " << keel << " m, girth neighbour " << girth << " m";
   EXPECT_LT(keel, 2.0 * girth) << "keel " << keel << " m, girth neighbour " << girth << " m";
+  // No two coincident keel points in the stern cap (KCS medium had rings 9 and 10 of 15 on the
+  // skeg's aft foot: an expansion ratio of 4423).
+  for (int q = 1; q <= sg.stern_cap; ++q) {
+    EXPECT_GT((sg.at(ni - 1 - q, 0) - sg.at(ni - q, 0)).norm(), 1e-3 * hull.lpp) << "ring " << q;
+    EXPECT_EQ(sg.at(ni - 1 - q, 0).y(), 0.0);
+  }
   grid::GridSettings st;
   st.cells = counts;
   const auto g = grid::build_hull_grid_unchecked(hull, st);
