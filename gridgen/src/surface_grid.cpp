@@ -901,9 +901,16 @@ SurfaceGrid make_surface_grid(const nurbs::HullSurface& hull, const HullProjecto
           const Point2 shift = front[static_cast<std::size_t>(i + ni * (nh - 1))] -
                                (p0 + s * (cap.boundary.back() - p0));
           const double w = std::pow(static_cast<double>(h) / (nh - 1), 2);
-          if (h < nh - 1)
+          // Stern: the keel point is lifted last, seeded by its ring's first girth point, so
+          // that it lands on the same sheet (KCS: the sternpost, the ray's first crossing from
+          // C) and not on the counter above the aperture, which the pole's seed picks: a keel
+          // point 8 mm from the pole next to girth points 0.3 m away, whose wall cells are flat.
+          const bool keel_last = !is_bow;
+          if (h < nh - 1 && !(keel_last && h == 0))
             put_central(i, h, p0 + s * (cap.boundary[static_cast<std::size_t>(h)] - p0) + w * shift,
                         g.at(ip, h).x());
+          if (keel_last && h == nh - 1)
+            put_central(i, 0, p0 + s * (cap.boundary[0] - p0), g.at(i, 1).x());
           continue;
         }
         const Point2 yz = s * cap.boundary[static_cast<std::size_t>(h)];
@@ -923,6 +930,21 @@ SurfaceGrid make_surface_grid(const nurbs::HullSurface& hull, const HullProjecto
         put_front(i, h, yz, 0.5 * (cap.xs[lo] + cap.xs[hi]));
       }
     }
+    // Stern keel row: a keel point that repeats its pole-side neighbour (both lifts converged
+    // to a corner of the profile, KCS medium's skeg foot) is put half way to its other
+    // neighbour, on the profile (constrained projection), so no keel edge has zero length.
+    if (!is_bow && views[1].central)
+      for (int q = 1; q < n; ++q) {
+        const int i = ni - 1 - q;
+        if ((g.at(i, 0) - g.at(i + 1, 0)).norm() >= 1e-3 * L) continue;
+        const Point3 mid = 0.5 * (g.at(i, 0) + g.at(i - 1, 0));
+        HullProjector::Hit hk = projector.project_constrained(mid, true, false);
+        hk.point.y() = 0.0;
+        if ((hk.point - mid).norm() > tol) continue;
+        hits[static_cast<std::size_t>(i)] = hk;
+        set(i, 0, hk);
+        front[static_cast<std::size_t>(i)] = image(views[1], hk.point);
+      }
   };
   fill_cap(bow, true);
   fill_cap(stern, false);
