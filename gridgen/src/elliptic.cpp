@@ -6,6 +6,7 @@
 #include "elliptic.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <numbers>
 
@@ -63,6 +64,16 @@ Metrics metrics(const Block& b, int i, int h, int k) {
   m.ok = det > 1e-14 * g(0, 0) * g(1, 1) * g(2, 2) && g(0, 0) > 0 && g(1, 1) > 0 && g(2, 2) > 0;
   if (m.ok) m.ginv = g.inverse();
   return m;
+}
+
+// The mixed second differences r_12, r_13, r_23 (central, index spacing 1) at (i, h, k).
+std::array<V3, 3> cross_derivatives(const Block& b, int i, int h, int k) {
+  return {0.25 * (b.get(i + 1, h + 1, k) - b.get(i + 1, h - 1, k) - b.get(i - 1, h + 1, k) +
+                  b.get(i - 1, h - 1, k)),
+          0.25 * (b.get(i + 1, h, k + 1) - b.get(i + 1, h, k - 1) - b.get(i - 1, h, k + 1) +
+                  b.get(i - 1, h, k - 1)),
+          0.25 * (b.get(i, h + 1, k + 1) - b.get(i, h + 1, k - 1) - b.get(i, h - 1, k + 1) +
+                  b.get(i, h - 1, k - 1))};
 }
 
 }  // namespace
@@ -134,12 +145,7 @@ PoissonResult poisson_smooth(std::vector<V3>& X, int ni, int nh, int nk,
           const Eigen::Matrix3d& gi = m.ginv;
           const V3 c = b.get(i, h, k);
           const Eigen::Vector3d& s0 = tm[b.idx(i, h, k)];
-          const V3 r12 = 0.25 * (b.get(i + 1, h + 1, k) - b.get(i + 1, h - 1, k) -
-                                 b.get(i - 1, h + 1, k) + b.get(i - 1, h - 1, k));
-          const V3 r13 = 0.25 * (b.get(i + 1, h, k + 1) - b.get(i + 1, h, k - 1) -
-                                 b.get(i - 1, h, k + 1) + b.get(i - 1, h, k - 1));
-          const V3 r23 = 0.25 * (b.get(i, h + 1, k + 1) - b.get(i, h + 1, k - 1) -
-                                 b.get(i, h - 1, k + 1) + b.get(i, h - 1, k - 1));
+          const auto [r12, r13, r23] = cross_derivatives(b, i, h, k);
           const V3 res0 =
               gi(0, 0) * (b.get(i + 1, h, k) + b.get(i - 1, h, k) - 2.0 * c + s0(0) * m.r[0]) +
               gi(1, 1) * (b.get(i, h + 1, k) + b.get(i, h - 1, k) - 2.0 * c + s0(1) * m.r[1]) +
@@ -176,12 +182,7 @@ PoissonResult poisson_smooth(std::vector<V3>& X, int ni, int nh, int nk,
             continue;
           }
           const Eigen::Matrix3d& gi = m.ginv;
-          const V3 r12 = 0.25 * (b.get(i + 1, h + 1, k) - b.get(i + 1, h - 1, k) -
-                                 b.get(i - 1, h + 1, k) + b.get(i - 1, h - 1, k));
-          const V3 r13 = 0.25 * (b.get(i + 1, h, k + 1) - b.get(i + 1, h, k - 1) -
-                                 b.get(i - 1, h, k + 1) + b.get(i - 1, h, k - 1));
-          const V3 r23 = 0.25 * (b.get(i, h + 1, k + 1) - b.get(i, h + 1, k - 1) -
-                                 b.get(i, h - 1, k + 1) + b.get(i, h - 1, k - 1));
+          const auto [r12, r13, r23] = cross_derivatives(b, i, h, k);
           const double f = decay[static_cast<std::size_t>(k)];
           const Eigen::Vector3d& s0 = tm[b.idx(i, h, k)];
           // Wall control: the sources sum_m g^mm P_m r_m = f D C (D = 2 sum g^mm, the point's

@@ -207,40 +207,16 @@ HullProjector::Hit HullProjector::project_constrained(const Point3& q, bool y0, 
 }
 
 bool HullProjector::newton_lift(double y, double z, int patch, double& u, double& v) const {
-  // Solve (S_y, S_z)(u, v) = (y, z); backtracking keeps |F| decreasing where the hull is nearly
-  // parallel to x (the 2 x 2 Jacobian is then close to singular).
-  const auto& s = hull_->patches[static_cast<std::size_t>(patch)].surface;
-  const double tol = 1e-11 * std::max(1.0, hull_->lpp);
-  auto residual = [&](double uu, double vv) {
-    const Point3 p = nurbs::point(s, uu, vv);
-    return std::hypot(p.y() - y, p.z() - z);
-  };
-  double f = residual(u, v);
-  for (int it = 0; it < 60 && f > tol; ++it) {
-    const auto d = nurbs::derivatives(s, u, v, 1);
-    const double f0 = d.s.y() - y, f1 = d.s.z() - z;
-    const double a = d.su.y(), b = d.sv.y(), c = d.su.z(), e = d.sv.z();
-    const double det = a * e - b * c;
-    if (!(std::abs(det) > 1e-300)) return false;
-    const double du = -(e * f0 - b * f1) / det, dv = -(a * f1 - c * f0) / det;
-    bool moved = false;
-    for (double lam = 1.0; lam > 1e-4; lam *= 0.5) {
-      const double nu = std::clamp(u + lam * du, s.u_min(), s.u_max()),
-                   nv = std::clamp(v + lam * dv, s.v_min(), s.v_max());
-      const double fn = residual(nu, nv);
-      if (fn < f) {
-        u = nu, v = nv, f = fn, moved = true;
-        break;
-      }
-    }
-    if (!moved) break;
-  }
-  return f <= 1e3 * tol;
+  // The line {S_y = y, S_z = z}: unit rows pick the components exactly, so this is the plain
+  // (S_y, S_z)(u, v) = (y, z) solve bit for bit.
+  return newton_line(Point3::UnitY(), y, Point3::UnitZ(), z, patch, u, v);
 }
 
 bool HullProjector::newton_line(const Point3& r0, double c0, const Point3& r1, double c1, int patch,
                                 double& u, double& v) const {
-  // As newton_lift for the line {r0 · S = c0, r1 · S = c1} (r0, r1 unit and independent).
+  // Solve (r0 · S, r1 · S)(u, v) = (c0, c1) (r0, r1 unit and independent); backtracking keeps |F|
+  // decreasing where the hull is nearly parallel to the line (the 2 x 2 Jacobian is then close
+  // to singular).
   const auto& s = hull_->patches[static_cast<std::size_t>(patch)].surface;
   const double tol = 1e-11 * std::max(1.0, hull_->lpp);
   auto residual = [&](double uu, double vv) {
