@@ -246,16 +246,18 @@ bool HullProjector::newton_line(const Point3& r0, double c0, const Point3& r1, d
   return f <= 1e3 * tol;
 }
 
+std::optional<HullProjector::Hit> HullProjector::hit_in_trim(int patch, double u, double v) const {
+  const auto& p = hull_->patches[static_cast<std::size_t>(patch)];
+  if (p.trimmed() && !nurbs::inside_trim(trims_[static_cast<std::size_t>(patch)], {u, v}))
+    return std::nullopt;
+  return Hit{nurbs::point(p.surface, u, v), normal(patch, u, v), patch, u, v};
+}
+
 std::optional<HullProjector::Hit> HullProjector::lift_line(const Point3& r0, double c0,
                                                            const Point3& r1, double c1,
                                                            const Point3& guess,
                                                            const Hit* start) const {
-  auto accept = [&](int patch, double u, double v) -> std::optional<Hit> {
-    const auto& p = hull_->patches[static_cast<std::size_t>(patch)];
-    if (p.trimmed() && !nurbs::inside_trim(trims_[static_cast<std::size_t>(patch)], {u, v}))
-      return std::nullopt;
-    return Hit{nurbs::point(p.surface, u, v), normal(patch, u, v), patch, u, v};
-  };
+  auto accept = [&](int patch, double u, double v) { return hit_in_trim(patch, u, v); };
   const double reach = 0.02 * hull_->lpp;
   if (start && start->patch >= 0) {
     double u = start->u, v = start->v;
@@ -325,12 +327,7 @@ std::optional<HullProjector::Hit> HullProjector::project_plane(const Point3& q, 
 
 std::optional<HullProjector::Hit> HullProjector::lift(double y, double z, double x_guess,
                                                       const Hit* start) const {
-  auto accept = [&](int patch, double u, double v) -> std::optional<Hit> {
-    const auto& p = hull_->patches[static_cast<std::size_t>(patch)];
-    if (p.trimmed() && !nurbs::inside_trim(trims_[static_cast<std::size_t>(patch)], {u, v}))
-      return std::nullopt;
-    return Hit{nurbs::point(p.surface, u, v), normal(patch, u, v), patch, u, v};
-  };
+  auto accept = [&](int patch, double u, double v) { return hit_in_trim(patch, u, v); };
   const double reach = 0.02 * hull_->lpp;  // a warm start must stay on the same sheet
   if (start && start->patch >= 0) {
     double u = start->u, v = start->v;

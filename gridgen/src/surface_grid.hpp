@@ -67,6 +67,8 @@ class HullProjector {
   [[nodiscard]] bool newton_constrained(const Point3& q, int patch, double& u, double& v, bool y0,
                                         bool z0) const;
   [[nodiscard]] std::vector<int> nearest_samples(const Point3& q) const;
+  // The surface point (u, v) of the patch as a Hit, or none outside the patch's trim.
+  [[nodiscard]] std::optional<Hit> hit_in_trim(int patch, double u, double v) const;
 };
 
 using Polyline2 = std::vector<Point2>;  ///< (y, z) section curve

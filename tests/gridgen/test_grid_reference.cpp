@@ -215,6 +215,22 @@ INSTANTIATE_TEST_SUITE_P(KvlccAndKcs, SharedHulls,
 
 }  // namespace
 
+// The wall layer (k = 0, 1) of stations 0 .. ni - 1 as a grid of its own, for the quality gate:
+// the bow polar line tagged, and the stern one when the slice reaches it.
+static grid::StructuredGrid wall_layer(const grid::StructuredGrid& g, int ni) {
+  grid::StructuredGrid wall;
+  wall.ni = ni;
+  wall.nj = g.nj;
+  wall.nk = 2;
+  for (int k = 0; k < 2; ++k)
+    for (int j = 0; j < wall.nj; ++j)
+      for (int i = 0; i < wall.ni; ++i) wall.points.push_back(g.point(i, j, k));
+  for (int s = 0; s < 6; ++s) wall.fill_tags(static_cast<grid::Side>(s), grid::Boundary::Interior);
+  wall.fill_tags(grid::Side::IMin, grid::Boundary::Polar);
+  if (ni == g.ni) wall.fill_tags(grid::Side::IMax, grid::Boundary::Polar);
+  return wall;
+}
+
 // The bow caps of both shared hulls (KCS coarse, KVLCC2 medium): the bulb ahead of and below the
 // pole hides the neck from ahead, so the frontal cap keeps reflex quads after the untangling.
 // Laid out again in a central view from a point inside the hull beyond the cap boundary at the
@@ -271,16 +287,7 @@ static void check_perspective_bow_cap(const Reference& ref, grid::GridLevel leve
   st.cells = counts;
   const auto g = grid::build_hull_grid_unchecked(hull, st);
   // The wall layer (k = 0, 1) from the bow pole to one station beyond the cap boundary.
-  grid::StructuredGrid wall;
-  wall.ni = sg.bow_cap + 2;
-  wall.nj = g.grid.nj;
-  wall.nk = 2;
-  for (int k = 0; k < 2; ++k)
-    for (int j = 0; j < wall.nj; ++j)
-      for (int i = 0; i < wall.ni; ++i) wall.points.push_back(g.grid.point(i, j, k));
-  for (int s = 0; s < 6; ++s) wall.fill_tags(static_cast<grid::Side>(s), grid::Boundary::Interior);
-  wall.fill_tags(grid::Side::IMin, grid::Boundary::Polar);
-  const auto r = grid::assess_quality(wall);
+  const auto r = grid::assess_quality(wall_layer(g.grid, sg.bow_cap + 2));
   EXPECT_EQ(r.negative_cells, 0u) << (r.failures.empty() ? "" : r.failures.front());
   EXPECT_GT(r.min_jacobian, 0.0);
   std::printf(
@@ -329,17 +336,7 @@ static void check_kcs_stern_wall_layer(grid::GridLevel level) {
   grid::GridSettings st;
   st.cells = counts;
   const auto g = grid::build_hull_grid_unchecked(hull, st);
-  grid::StructuredGrid wall;  // the wall layer (k = 0, 1) of the whole grid
-  wall.ni = g.grid.ni;
-  wall.nj = g.grid.nj;
-  wall.nk = 2;
-  for (int k = 0; k < 2; ++k)
-    for (int j = 0; j < wall.nj; ++j)
-      for (int i = 0; i < wall.ni; ++i) wall.points.push_back(g.grid.point(i, j, k));
-  for (int s = 0; s < 6; ++s) wall.fill_tags(static_cast<grid::Side>(s), grid::Boundary::Interior);
-  wall.fill_tags(grid::Side::IMin, grid::Boundary::Polar);
-  wall.fill_tags(grid::Side::IMax, grid::Boundary::Polar);
-  const auto r = grid::assess_quality(wall);
+  const auto r = grid::assess_quality(wall_layer(g.grid, g.grid.ni));  // the whole wall layer
   EXPECT_EQ(r.negative_cells, 0u) << (r.failures.empty() ? "" : r.failures.front());
   EXPECT_GT(r.min_jacobian, 0.0);
   std::printf(
