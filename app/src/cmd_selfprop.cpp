@@ -36,6 +36,7 @@ namespace {
 struct Options {
   std::string input, propeller, out, model = "baldwin-lomax", level = "medium";
   std::string propeller_model = "prescribed";
+  std::string propeller_induction = "momentum";
   std::optional<double> rn, form_factor;
   double scale = 1.0, delta_cf = 0.0, load_relaxation = 1.0;
   std::string delta_cf_text;
@@ -143,6 +144,8 @@ void run(const Options& o) {
   ss.iterations_per_update = o.iterations_per_update;
   ss.max_updates = o.max_updates;
   ss.load_relaxation = o.load_relaxation;
+  ss.induction =
+      o.propeller_induction == "vortex" ? sp::Induction::Vortex : sp::Induction::Momentum;
   ss.propeller_model = o.propeller_model == "interactive" ? sp::PropellerModel::Interactive
                                                           : sp::PropellerModel::Prescribed;
 
@@ -220,6 +223,10 @@ void add_selfprop_commands(CLI::App& app) {
                   "Body force: prescribed (Hough-Ordway from the open-water curves) or "
                   "interactive (blade elements in the local inflow)")
       ->check(CLI::IsMember({"prescribed", "interactive"}));
+  cmd->add_option("--propeller-induction", o->propeller_induction,
+                  "Interactive model: induced velocities from strip momentum per panel "
+                  "(momentum) or from the bound and free vortices of all panels (vortex)")
+      ->check(CLI::IsMember({"momentum", "vortex"}));
   cmd->add_option("--threads", o->threads, "Solver threads (0: all)");
   cmd->add_option("-o,--output", o->out, "Output folder")->required();
   cmd->add_flag("--json", o->json, "Print selfprop.json to stdout");

@@ -154,6 +154,32 @@ SectionLoad BladeElementModel::section(double r, SectionInflow in, double n, dou
   return out;
 }
 
+SectionLoad BladeElementModel::section_at(double r, SectionInflow in, double ua, double ut,
+                                          double n, double rho) const {
+  const PropellerGeometry& g = geometry_;
+  const BladeSections& s = sections_;
+  const double z = g.blades;
+  const double x = r / g.radius();
+  const double c = chord(x) * g.diameter;
+  const double beta = std::atan(pitch(x) * g.diameter / (2.0 * pi * r));
+  const double vt = 2.0 * pi * n * r - in.tangential - ut;
+  const double wa = in.axial + ua;
+  const double w = std::hypot(wa, vt);
+  const double phi = std::atan2(wa, vt);
+  const double alpha = beta - phi;
+  const double cl = std::clamp(s.lift_slope * (alpha - s.zero_lift_angle), -s.max_lift, s.max_lift);
+  const double gamma = 0.5 * c * w * cl;
+  const double drag = 0.5 * rho * w * w * c * (s.drag + s.drag_lift * cl * cl);
+  SectionLoad out;
+  out.circulation = gamma;
+  out.thrust_per_area = z * (rho * gamma * vt - drag * std::sin(phi)) / (2.0 * pi * r);
+  out.torque_per_area = z * (rho * gamma * wa + drag * std::cos(phi)) / (2.0 * pi);
+  out.induced_axial = ua;
+  out.induced_tangential = ut;
+  out.angle_of_attack = alpha;
+  return out;
+}
+
 DiskCoefficients BladeElementModel::open_water(double j, int radial_panels) const {
   if (radial_panels < 1) throw PropellerError("open water: at least one radial panel is needed");
   const PropellerGeometry& g = geometry_;

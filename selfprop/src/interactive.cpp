@@ -18,11 +18,13 @@ double wrap(double theta) {
 }  // namespace
 
 InteractiveDisk::InteractiveDisk(BladeElementModel model, PanelDisk panels, const DiskCells& disk,
-                                 std::span<const Eigen::Vector3d> centres)
+                                 std::span<const Eigen::Vector3d> centres, Induction induction,
+                                 VortexWakeSettings wake)
     : model_(std::move(model)), panels_(panels), disk_(disk) {
   if (panels_.n_theta < 1 || panels_.n_r < 1) {
     throw PropellerError("interactive propeller: the panel disk needs at least 1 x 1 panels");
   }
+  if (induction == Induction::Vortex) vortex_.emplace(model_.geometry(), panels_, wake);
   if (disk_.cell.empty()) throw PropellerError("interactive propeller: the disk covers no cell");
   const PropellerGeometry& g = model_.geometry();
   axis_ = g.shaft_direction.normalized();
@@ -102,6 +104,7 @@ void InteractiveDisk::read_inflow(std::span<const Eigen::Vector3d> velocities, d
 }
 
 DiskSolution InteractiveDisk::solve(double n, double rho) const {
+  if (vortex_) return solve_disk_vortex(model_, *vortex_, panel_inflow_, n, rho);
   return solve_disk(model_, panels_, panel_inflow_, n, rho);
 }
 

@@ -58,6 +58,10 @@ nlohmann::json to_json(const SelfPropulsionResult& r) {
       {"flow_window_iterations", r.flow_window_iterations},
       {"disk_cells", r.disk.size()},
   };
+  // Written only when it is not the default, so that default runs keep their file as it was.
+  if (r.model == PropellerModel::Interactive && r.induction == Induction::Vortex) {
+    j["propeller_induction"] = "vortex";
+  }
   nlohmann::json h = nlohmann::json::array();
   for (const UpdateRecord& u : r.history) {
     h.push_back({{"flow_iterations", u.flow_iterations},

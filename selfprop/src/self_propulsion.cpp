@@ -181,7 +181,8 @@ SelfPropulsionResult run_self_propulsion(FlowModel& flow, const Propeller& prop,
           r.calibration->drag_lift));
     }
     panels.emplace(BladeElementModel(g, std::move(bs)), PanelDisk{s.panels_theta, s.panels_r}, disk,
-                   flow.cell_centres());
+                   flow.cell_centres(), s.induction);
+    r.induction = s.induction;
   }
 
   double thrust_on_disk = 0.0;  // the thrust of the body force now in the flow

@@ -29,3 +29,4 @@ if(TARGET hullopt_rans AND EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/test_interactive_
   set_tests_properties(selfprop_interactive_rans_asymmetry PROPERTIES LABELS "selfprop;slow"
                        TIMEOUT 900)
 endif()
+hullopt_test(test_selfprop_vortex SOURCES test_vortex_induction.cpp LIBS hullopt::selfprop LABELS selfprop)

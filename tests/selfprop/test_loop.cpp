@@ -433,3 +433,37 @@ TEST(SelfPropulsionLoop, InteractiveModelFindsTheClosedFormShipPoint) {
   EXPECT_NEAR(rh.n / r.n, 1.0, 1e-3);
   EXPECT_NEAR(rh.factors.eta_r / r.factors.eta_r, 1.0, 1e-3);
 }
+
+TEST(SelfPropulsionLoop, VortexInductionFindsTheSameShipPointInAnAxisymmetricWake) {
+  // The interactive model with the vortex induction: the closed-form ship point holds whatever
+  // the propeller model, and in this axisymmetric wake the vortex system reduces to the strip
+  // momentum of each annulus up to the lattice error (bound vortices and shed vortices at the
+  // sector edges cancel), so n, K_T and η_R follow the momentum run closely.
+  const Propeller p = tanker_screw();
+  const ModelCase m = kvlcc2_model();
+  const double t_ded = 0.2;
+  Settings s;
+  s.propeller_model = PropellerModel::Interactive;
+  s.iterations_per_update = 40;
+  s.towed_iterations = 10;
+  s.force_tolerance = 1e-4;
+  s.rate_tolerance = 1e-5;
+  s.max_updates = 200;
+  AnalyticFlow flow_m(p.geometry, 4.2e-3, t_ded, m.c.rho, m.u0, m.lpp, 0.05);
+  const SelfPropulsionResult rm = run_self_propulsion(flow_m, p, m.c, s);
+  s.induction = Induction::Vortex;
+  AnalyticFlow flow_v(p.geometry, 4.2e-3, t_ded, m.c.rho, m.u0, m.lpp, 0.05);
+  const SelfPropulsionResult rv = run_self_propulsion(flow_v, p, m.c, s);
+  ASSERT_TRUE(rv.converged) << rv.updates;
+  std::printf(
+      "vortex: n %.5f (momentum %.5f), K_T %.5f (%.5f), eta_R %.5f (%.5f), DHP %.5f "
+      "(%.5f) W\n",
+      rv.n, rm.n, rv.kt, rm.kt, rv.factors.eta_r, rm.factors.eta_r, rv.factors.dhp_w,
+      rm.factors.dhp_w);
+  EXPECT_NEAR(rv.thrust / closed_form_thrust(m.c, m.u0, 4.2e-3, t_ded), 1.0, 5e-4);
+  EXPECT_NEAR(rv.n / rm.n, 1.0, 2e-3);
+  EXPECT_NEAR(rv.factors.eta_r / rm.factors.eta_r, 1.0, 2e-3);
+  EXPECT_EQ(rv.induction, Induction::Vortex);
+  EXPECT_EQ(to_json(rv).value("propeller_induction", ""), "vortex");
+  EXPECT_FALSE(to_json(rm).contains("propeller_induction"));
+}

@@ -70,6 +70,12 @@ class BladeElementModel {
   /// Γ = ½ c W C_L(α); Brent's method solves for the Γ that reproduces itself.
   [[nodiscard]] SectionLoad section(double r, SectionInflow inflow, double n, double rho) const;
 
+  /// Section at radius r with the induced velocities u_a, u_t given (the vortex model computes
+  /// them from all panels): W, φ and α as in section(), and `circulation` is the one the lift
+  /// then carries, ½ c W C_L(α); thrust and torque per area from that circulation.
+  [[nodiscard]] SectionLoad section_at(double r, SectionInflow inflow, double ua, double ut,
+                                       double n, double rho) const;
+
   /// Uniform axial inflow J n D on radial_panels equal annuli (midpoint rule, as the panel disk).
   [[nodiscard]] DiskCoefficients open_water(double j, int radial_panels) const;
 

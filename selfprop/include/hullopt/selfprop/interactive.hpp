@@ -5,19 +5,24 @@
 
 #include <Eigen/Core>
 
+#include <optional>
 #include <span>
 #include <vector>
 
 #include "hullopt/selfprop/blade_element.hpp"
 #include "hullopt/selfprop/body_force.hpp"
+#include "hullopt/selfprop/vortex_induction.hpp"
 
 namespace hullopt::selfprop {
 
 class InteractiveDisk {
  public:
-  /// disk: the cells the disk overlaps (find_disk_cells); centres of all cells [m].
+  /// disk: the cells the disk overlaps (find_disk_cells); centres of all cells [m]. induction:
+  /// strip momentum per panel, or the vortex system of all panels (its influence coefficients
+  /// are computed here, once).
   InteractiveDisk(BladeElementModel model, PanelDisk panels, const DiskCells& disk,
-                  std::span<const Eigen::Vector3d> centres);
+                  std::span<const Eigen::Vector3d> centres,
+                  Induction induction = Induction::Momentum, VortexWakeSettings wake = {});
 
   /// Reads the flow (u/U0 per cell): per disk cell the axial and blade-wise (ω̂ × r̂) velocity,
   /// less the induced part of the load applied last (none before the first apply()), then the
@@ -41,6 +46,9 @@ class InteractiveDisk {
 
   [[nodiscard]] const PanelDisk& panels() const { return panels_; }
   [[nodiscard]] const BladeElementModel& model() const { return model_; }
+  [[nodiscard]] Induction induction() const {
+    return vortex_ ? Induction::Vortex : Induction::Momentum;
+  }
   [[nodiscard]] std::span<const SectionInflow> panel_inflow() const { return panel_inflow_; }
   /// Per disk cell, /U0: axial total, induced (of the load applied), effective = total − induced.
   [[nodiscard]] const std::vector<double>& u_total() const { return u_total_; }
@@ -52,6 +60,7 @@ class InteractiveDisk {
  private:
   BladeElementModel model_;
   PanelDisk panels_;
+  std::optional<VortexInduction> vortex_;
   DiskCells disk_;
   std::vector<double> lever_;  ///< per disk cell: ((x − c) × (ω̂ × r̂))·ω̂ [m]
   std::vector<Eigen::Vector3d> radial_, blade_dir_;  ///< per disk cell: r̂ and ω̂ × r̂

@@ -15,6 +15,7 @@
 #include "hullopt/selfprop/flow_model.hpp"
 #include "hullopt/selfprop/powering.hpp"
 #include "hullopt/selfprop/propeller.hpp"
+#include "hullopt/selfprop/vortex_induction.hpp"
 
 namespace hullopt::selfprop {
 
@@ -38,8 +39,11 @@ enum class PropellerModel { Prescribed, Interactive };
 
 struct Settings {
   PropellerModel propeller_model = PropellerModel::Prescribed;
-  int panels_theta = 36;              ///< interactive: panels around the disk
-  int panels_r = 5;                   ///< interactive: panels along the radius
+  int panels_theta = 36;  ///< interactive: panels around the disk
+  int panels_r = 5;       ///< interactive: panels along the radius
+  /// interactive: induced velocities of the free vortices from strip momentum per panel (the
+  /// default) or from the bound and free vortices of all panels (vortex_induction.hpp).
+  Induction induction = Induction::Momentum;
   double disk_thickness_ratio = 0.1;  ///< Δ/D
   int disk_samples = 4;               ///< sub-samples per cell axis for the disk overlap
   /// Total velocity at the disk = mean of the flow at ± this × D along the shaft (prescribed
@@ -87,6 +91,7 @@ struct DiskSample {
 struct SelfPropulsionResult {
   std::string propeller;  ///< description
   PropellerModel model = PropellerModel::Prescribed;
+  Induction induction = Induction::Momentum;  ///< interactive model only
   /// Interactive model: the sections' fit to the open-water curves (when it was calibrated).
   std::optional<Calibration> calibration;
   double thrust_open_water = 0;  ///< open-water T at the reported n and J (prescribed: = thrust)
