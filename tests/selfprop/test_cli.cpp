@@ -76,4 +76,9 @@ TEST(SelfpropCli, BadNumbersAreRejected) {
               kDir.string());
   EXPECT_NE(r.rc, 0) << r.out;
   EXPECT_NE(r.out.find("--propeller-model"), std::string::npos) << r.out;
+  r = run_cli((kDir / "grid.xyz").string() +
+              " --rn 1e6 --propeller-model interactive --propeller-induction lattice -o " +
+              kDir.string());
+  EXPECT_NE(r.rc, 0) << r.out;
+  EXPECT_NE(r.out.find("--propeller-induction"), std::string::npos) << r.out;
 }
