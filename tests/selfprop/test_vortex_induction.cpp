@@ -306,3 +306,90 @@ TEST(VortexInduction, OneSidedWakeDeficitShiftsTheLoadInTheSenseOfRotation) {
     }
   }
 }
+
+namespace {
+
+using Vec3 = Eigen::Vector3d;
+
+Vec3 point(double x, double r, double psi) {
+  return {x, r * std::cos(psi), r * std::sin(psi)};
+}
+
+// Straight segment A → B of unit circulation at P (written apart from the library's).
+Vec3 biot_savart(const Vec3& p, const Vec3& a, const Vec3& b) {
+  const Vec3 r1 = p - a, r2 = p - b;
+  const double l1 = r1.norm(), l2 = r2.norm();
+  const Vec3 c = r1.cross(r2);
+  const double c2 = c.squaredNorm();
+  if (c2 < 1e-30) return Vec3::Zero();
+  return (l1 + l2) * (1.0 - r1.dot(r2) / (l1 * l2)) / (4.0 * pi * c2) * c;
+}
+
+}  // namespace
+
+TEST(VortexInduction, CoefficientsEqualThePhaseAverageOfOneBladesHelicalWake) {
+  // Independent of the ring/horseshoe decomposition: one blade carrying Γ = 1 only while it
+  // crosses the source sector, its actual vortex system at blade angle φ_b (bound segment while
+  // inside, and for every earlier passage the starting vortex, the two helical trailing pieces
+  // of pitch 2πλ (λ = V/ω) and the stopping vortex, convected at V), averaged over φ_b and times
+  // Z: the time-mean field of an infinitely-bladed propeller. It must equal H + f R with
+  // f = Zn/V = Z/(2πλ), coefficient by coefficient, also where the field is not axisymmetric.
+  const PropellerGeometry g = tanker_screw();
+  const PanelDisk panels{36, 5};
+  const double rp = g.radius(), wake = 30.0;
+  VortexWakeSettings w;
+  w.length = wake;
+  const VortexInduction vi(g, panels, w);
+  const double lambda = 0.4 * g.diameter / (2.0 * pi);  // J = 0.4
+  const double f = g.blades / (2.0 * pi * lambda);
+  const double dpsi = 2.0 * pi / 36, lo = -0.5 * dpsi, hi = 0.5 * dpsi;
+  const int jr = 2;  // source: radial panel 2, column 0
+  const double a = g.hub_radius() + (rp - g.hub_radius()) * jr / 5.0;
+  const double b = g.hub_radius() + (rp - g.hub_radius()) * (jr + 1) / 5.0;
+  const int m_phase = 1440, chords = 8;
+  const int revolutions = static_cast<int>(wake * rp / (2.0 * pi * lambda)) + 1;
+  struct Target {
+    int d, ir;
+  };
+  double worst = 0.0;
+  const double scale = 0.5 * f;  // the ring's own axial value, f Γ/2
+  for (const Target t : {Target{1, 2}, Target{2, 2}, Target{-1, 2}, Target{-3, 1}, Target{1, 4},
+                         Target{18, 0}, Target{4, 3}}) {
+    const double psi_t = t.d * dpsi, r_t = panels.radius(g, t.ir);
+    const Vec3 p = point(0.0, r_t, psi_t);
+    Vec3 u = Vec3::Zero();
+    for (int m = 0; m < m_phase; ++m) {
+      const double phib = lo + (m + 0.5) * 2.0 * pi / m_phase;
+      for (int k = 0; k >= -revolutions; --k) {
+        const double pe = lo + 2.0 * pi * k, px = hi + 2.0 * pi * k;
+        if (pe > phib) continue;
+        const double pend = std::min(phib, px);
+        auto at = [&](double r, double psi) { return point(lambda * (phib - psi), r, psi); };
+        u += biot_savart(p, at(a, pe), at(b, pe));  // starting vortex, +r̂
+        for (int c = 0; c < chords; ++c) {
+          const double s0 = pe + (pend - pe) * c / chords, s1 = pe + (pend - pe) * (c + 1) / chords;
+          u += biot_savart(p, at(b, s0), at(b, s1));  // tip side, toward the newer end
+          u -= biot_savart(p, at(a, s0), at(a, s1));  // hub side, back
+        }
+        u += biot_savart(p, at(b, pend), at(a, pend));  // bound (x = 0) or stopping vortex, −r̂
+      }
+    }
+    u *= static_cast<double>(g.blades) / m_phase;
+    const int it = ((t.d % 36) + 36) % 36;
+    // Column 0 is the source; target d sectors ahead in the sense of rotation (clockwise:
+    // toward increasing panel θ).
+    const std::size_t pp = static_cast<std::size_t>(it + 36 * t.ir);
+    const std::size_t qq = static_cast<std::size_t>(36 * jr);
+    const double ax = vi.horseshoe(pp, qq).axial + f * vi.rings(pp, qq).axial;
+    const double tg = vi.horseshoe(pp, qq).tangential + f * vi.rings(pp, qq).tangential;
+    const Vec3 tangential(0.0, -std::sin(psi_t), std::cos(psi_t));
+    std::printf(
+        "d %+3d, radial %d: axial lattice %+.5f helices %+.5f; tangential lattice %+.5f "
+        "helices %+.5f (f/2 = %.4f)\n",
+        t.d, t.ir, ax, u.x(), tg, u.dot(tangential), scale);
+    worst =
+        std::max({worst, std::abs(ax - u.x()) / scale, std::abs(tg - u.dot(tangential)) / scale});
+  }
+  std::printf("max difference / (f/2): %.2e\n", worst);
+  EXPECT_LT(worst, 1e-3);  // measured 2.0e-4
+}
