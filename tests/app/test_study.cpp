@@ -131,6 +131,10 @@ TEST(StudyConfig, ImpossibleValuesAreErrors) {
                   "'selfprop.load_relaxation'"));
   EXPECT_TRUE(has(error_of(two_parents() + "[selfprop]\nload_relaxation = 1.5\n"),
                   "'selfprop.load_relaxation'"));
+  EXPECT_TRUE(has(error_of(two_parents() + "[selfprop]\npropeller_induction = \"vortex\"\n"),
+                  "'selfprop.propeller_induction': applies to propeller_model"));
+  EXPECT_TRUE(has(error_of(two_parents() + "[selfprop]\npropeller_induction = \"lattice\"\n"),
+                  "'selfprop.propeller_induction'"));
   EXPECT_TRUE(has(error_of(two_parents() + "[optimizer]\nxtol_abs = -0.01\n"),
                   "'optimizer.xtol_abs': -0.01 is not allowed"));
   EXPECT_TRUE(has(error_of("[design]\nT = [0, 1]\n"), "[[parents]]"));
@@ -158,6 +162,20 @@ TEST(StudyConfig, ResultDefiningJsonIgnoresWorkers) {
   EXPECT_EQ(g.optimizer.xtol_abs, 0.01);
   EXPECT_EQ(st::result_defining_json(a), st::result_defining_json(f));
   EXPECT_NE(st::result_defining_json(a), st::result_defining_json(g));
+  // The vortex induction is a different study; momentum (the default) keeps the old identity.
+  const auto v = st::parse_study(
+      two_parents() + "[selfprop]\npropeller_model = \"interactive\"\npropeller_induction = "
+                      "\"vortex\"\n",
+      kFile);
+  const auto m = st::parse_study(
+      two_parents() + "[selfprop]\npropeller_model = \"interactive\"\npropeller_induction = "
+                      "\"momentum\"\n",
+      kFile);
+  const auto im = st::parse_study(two_parents() + "[selfprop]\npropeller_model = \"interactive\"\n",
+                                  kFile);
+  EXPECT_EQ(v.selfprop.propeller_induction, "vortex");
+  EXPECT_EQ(st::result_defining_json(m), st::result_defining_json(im));
+  EXPECT_NE(st::result_defining_json(v), st::result_defining_json(im));
   // Pressure relaxation: unset is the solver's automatic rule, which differs from a fixed 1 (no
   // drop on a stall), so the two are different studies; a value given is passed on as given.
   const auto h = st::parse_study(two_parents() + "[rans]\npressure_relaxation = 1.0\n", kFile);

@@ -357,6 +357,12 @@ StudyConfig parse_study(const std::string& text, const fs::path& file) {
     s.number("flow_tolerance", p.flow_tolerance, 0.0, 1.0, true);
     s.integer("flow_window", p.flow_window, 1, 10000000);
     s.text("propeller_model", p.propeller_model, {"prescribed", "interactive"});
+    s.text("propeller_induction", p.propeller_induction, {"momentum", "vortex"});
+    // The induction is a part of the interactive model; with the prescribed one it would be
+    // silently ignored.
+    if (p.propeller_induction != "momentum" && p.propeller_model != "interactive")
+      s.fail(s.node("propeller_induction"), "propeller_induction",
+             "applies to propeller_model = \"interactive\" only; set that too, or remove it");
     s.number("load_relaxation", p.load_relaxation, 0.0, 1.0, true);
     s.finish();
   }
@@ -585,6 +591,8 @@ std::string result_defining_json(const StudyConfig& c) {
   // Only when not the default, so that the results of existing studies keep their key.
   if (c.selfprop.propeller_model != "prescribed")
     j["selfprop"]["propeller_model"] = c.selfprop.propeller_model;
+  if (c.selfprop.propeller_induction != "momentum")
+    j["selfprop"]["propeller_induction"] = c.selfprop.propeller_induction;
   if (c.selfprop.load_relaxation != 1.0)
     j["selfprop"]["load_relaxation"] = c.selfprop.load_relaxation;
   const auto& z = c.manoeuvring;

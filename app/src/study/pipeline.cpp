@@ -534,6 +534,8 @@ SelfPropResult selfprop_stage(const StudyConfig& c, const nurbs::HullSurface& hu
     s.propeller_model = c.selfprop.propeller_model == "interactive"
                             ? sp::PropellerModel::Interactive
                             : sp::PropellerModel::Prescribed;
+    s.induction = c.selfprop.propeller_induction == "vortex" ? sp::Induction::Vortex
+                                                             : sp::Induction::Momentum;
     s.load_relaxation = c.selfprop.load_relaxation;
     sp::RansFlow flow(*towed.cfd->solver, towed.cfd->grid);
     const sp::SelfPropulsionResult r = sp::run_self_propulsion(flow, prop, cond, s);
