@@ -788,9 +788,13 @@ SurfaceGrid make_surface_grid(const nurbs::HullSurface& hull, const HullProjecto
   // beyond the cap boundary (perspective caps, only for a cap the frontal view leaves tangled).
   // The central image (a, b) = (d0 y / d, zc + d0 (z - zc) / d), d = sdir (xc - x) the depth
   // from C and d0 that of the boundary station, so the boundary section is its own image.
+  // waterline: for a cap whose waterline ends at a transom (a finite half-breadth at the
+  // pole, KVLCC2's stern), the 3D waterline from the pole along the transom's top edge and
+  // forward to the boundary station; empty otherwise.
   struct View {
     bool central = false;
     double xc = 0.0, zc = 0.0, d0 = 1.0, sdir = 1.0;
+    std::vector<Point3> waterline;
   };
   std::array<View, 2> views{};
   auto view_of = [&](int i) -> const View& { return views[i <= nb ? 0 : 1]; };
@@ -811,8 +815,15 @@ SurfaceGrid make_surface_grid(const nurbs::HullSurface& hull, const HullProjecto
     if (h == nh - 1) {
       const double d = -v.zc * v.d0 / std::max(f.y() - v.zc, 1e-9 * L);
       const double x = v.xc - v.sdir * d;
-      guess = {x, std::max(g.at(i, h).y(), 0.0), 0.0};
-      hit = projector.lift_line({1, 0, 0}, x, {0, 0, 1}, 0.0, guess, start);
+      if (!v.waterline.empty()) {
+        // A transom's top edge lies at one depth from C, so its image is a segment at one b:
+        // the waterline point whose image is f (x from b, y from a), on the waterline.
+        guess = {x, std::max(f.x() * d / v.d0, 0.0), 0.0};
+        hit = projector.project_constrained(guess, false, true);
+      } else {
+        guess = {x, std::max(g.at(i, h).y(), 0.0), 0.0};
+        hit = projector.lift_line({1, 0, 0}, x, {0, 0, 1}, 0.0, guess, start);
+      }
     } else {
       const double d = v.sdir * (v.xc - x_guess);
       guess = {x_guess, f.x() * d / v.d0, v.zc + (f.y() - v.zc) * d / v.d0};
@@ -869,8 +880,26 @@ SurfaceGrid make_surface_grid(const nurbs::HullSurface& hull, const HullProjecto
           // image: a straight image ray is the image of a 3D chord, outside a hollow waterline.
           const Point2 p0 = image(v, cap.pole);
           const int ip = is_bow ? q - 1 : ni - q;  // the previous ring seeds the lift
-          if (h == 0)
+          if (h == 0 && !v.waterline.empty()) {
+            // Transom: the ring's waterline point at its fraction of the waterline's 3D arc
+            // length (by depth alone every ring's would lie forward of the transom corner).
+            const auto& wl = v.waterline;
+            double total = 0.0;
+            for (std::size_t k = 1; k < wl.size(); ++k) total += (wl[k] - wl[k - 1]).norm();
+            double left = s * total;
+            Point3 w = wl.back();
+            for (std::size_t k = 1; k < wl.size(); ++k) {
+              const double len = (wl[k] - wl[k - 1]).norm();
+              if (left <= len) {
+                w = wl[k - 1] + (len > 0 ? left / len : 0.0) * (wl[k] - wl[k - 1]);
+                break;
+              }
+              left -= len;
+            }
+            put_central(i, nh - 1, image(v, w), w.x());
+          } else if (h == 0) {
             put_central(i, nh - 1, p0 + s * (cap.boundary.back() - p0), g.at(ip, nh - 1).x());
+          }
           const Point2 shift = front[static_cast<std::size_t>(i + ni * (nh - 1))] -
                                (p0 + s * (cap.boundary.back() - p0));
           const double w = std::pow(static_cast<double>(h) / (nh - 1), 2);
@@ -1279,6 +1308,28 @@ SurfaceGrid make_surface_grid(const nurbs::HullSurface& hull, const HullProjecto
       for (const auto& pl : section_pieces(hull, trims, x_end + sdir * 2e-3 * L))
         for (const Point2& q : pl) z_tip += q.y(), ++cnt;
       z_tip = cnt > 0 ? std::min(z_tip / cnt, -0.02 * L) : -0.02 * L;
+      // A transom at the waterline: the waterline keeps a half-breadth (beyond tol) at the pole.
+      std::vector<Point3> waterline;
+      {
+        const int nw = 64;
+        const double x_in = cap.pole.x() + sdir * 1e-6 * L;
+        const auto corner = projector.lift_line({1, 0, 0}, x_in, {0, 0, 1}, 0.0, {x_in, 0, 0});
+        if (corner && corner->point.y() > tol) {
+          waterline.push_back(cap.pole);
+          std::optional<HullProjector::Hit> last = corner;
+          for (int w = 0; w <= nw && last; ++w) {
+            const double x = x_in + (cap.x_boundary - x_in) * w / nw;
+            if (w > 0)
+              last = projector.lift_line({1, 0, 0}, x, {0, 0, 1}, 0.0, {x, last->point.y(), 0},
+                                         &*last);
+            if (last) waterline.push_back({last->point.x(), last->point.y(), 0.0});
+          }
+          if (!last)
+            waterline.clear();
+          else
+            waterline.back() = {cap.x_boundary, cap.boundary.back().x(), 0.0};
+        }
+      }
       auto state = std::tuple{g.points, g.normals, hits, front, views};
       // Each view as laid out (straight image rays) and after the evening out and untangling:
       // only a cap without reflex quads replaces the frontal one; the fewest poor quads win,
@@ -1296,8 +1347,8 @@ SurfaceGrid make_surface_grid(const nurbs::HullSurface& hull, const HullProjecto
       for (double zf : {1.0, 0.5, 0.25, 0.1})
         for (double k : {4.0, 2.0, 1.0, 0.5}) {
           if (best_score == 0) break;
-          views[static_cast<std::size_t>(c)] = {true, cap.x_boundary + sdir * k * reach, zf * z_tip,
-                                                k * reach, sdir};
+          views[static_cast<std::size_t>(c)] = {
+              true, cap.x_boundary + sdir * k * reach, zf * z_tip, k * reach, sdir, waterline};
           const int n = is_bow ? nb : na;
           for (int q = 1; q < n; ++q)
             for (int h = 0; h < nh; ++h)

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <limits>
@@ -352,4 +353,53 @@ TEST(SharedHullKcs, SternPoleRingKeelOnTheSternpostAndAPositiveWallLayerAtCoarse
 
 TEST(SharedHullKcs, SternPoleRingKeelOnTheSternpostAndAPositiveWallLayerAtMedium) {
   check_kcs_stern_wall_layer(grid::GridLevel::Medium);
+}
+
+// KVLCC2's stern cap at medium size (perspective view): its waterline ends at a transom (half-
+// breadth 0.101 m at the pole). The transom's top edge lies at one depth from the view point,
+// so its image is a segment at one height, and the waterline points placed by their image
+// height alone all lay forward of the transom corner (ring 1 at x 5.542 m, y 0.144 m, 7 cm
+// forward of the pole): the triangles from the pole to the upper half of ring 1 cut across the
+// corner and faced up into the hull, and the wall cells on them were inverted (i 79, j 8/39,
+// scaled Jacobian -0.063). Placed along the waterline's 3D arc length (and lifted by both image
+// coordinates) the first rings' waterline points lie on the transom's top edge: every pole
+// triangle faces the way of the quad next to it, and no wall-layer cell of the whole grid is
+// non-positive. The grid still fails the gate off the wall (docs/grid.md).
+TEST(SharedHullKvlcc2, SternTransomWaterlineRingsAndAPositiveWallLayerAtMedium) {
+  const auto path =
+      std::filesystem::path(HULLOPT_SHARED_DIR) / "reference/hulls/kvlcc2/ship_kvlcc2.igs";
+  if (!std::filesystem::exists(path))
+    GTEST_SKIP() << path << " not found: the shared reference hulls are not checked out";
+  const auto hull = ship_frame_hull(path, 0.3586);
+  const auto counts = grid::cell_counts(grid::GridLevel::Medium);
+  const int ni = counts.i + 1, nh = counts.j / 2 + 1;
+  const grid::detail::HullProjector projector(hull);
+  const auto sg = grid::detail::make_surface_grid(hull, projector, ni, nh, std::nullopt);
+  const double L = hull.lpp;
+  const auto& pole = sg.at(ni - 1, 0);
+  // The pole ring's waterline point on the transom's top edge (the transom is the plane of the
+  // pole's x), not forward of it.
+  EXPECT_LT(std::abs(sg.at(ni - 2, nh - 1).x() - pole.x()), 1e-4 * L)
+      << "ring 1 waterline at x " << sg.at(ni - 2, nh - 1).x() << " m, pole at " << pole.x();
+  // Each triangle pole - ring 1 (h, h + 1) against the quad ring 2 - ring 1 next to it.
+  int folded = 0;
+  for (int h = 0; h + 1 < nh; ++h) {
+    const auto& a = sg.at(ni - 2, h);
+    const auto& b = sg.at(ni - 2, h + 1);
+    const auto tri = (pole - a).cross(b - a);
+    const auto quad = (sg.at(ni - 3, h + 1) - sg.at(ni - 2, h)).cross(sg.at(ni - 3, h) - b);
+    if (tri.dot(quad) <= 0.0) ++folded;
+  }
+  EXPECT_EQ(folded, 0) << "pole triangles folded against ring 1's quads";
+  grid::GridSettings st;
+  st.cells = counts;
+  const auto g = grid::build_hull_grid_unchecked(hull, st);
+  const auto r = grid::assess_quality(wall_layer(g.grid, g.grid.ni));  // the whole wall layer
+  EXPECT_EQ(r.negative_cells, 0u) << (r.failures.empty() ? "" : r.failures.front());
+  EXPECT_GT(r.min_jacobian, 0.0);
+  std::printf(
+      "KVLCC2 medium: ring 1 waterline x %.5f m (pole %.5f m), y %.4f m; wall layer min Jacobian "
+      "%.4f; whole grid %zu non-positive cells, min Jacobian %.4f, max expansion %.2f\n",
+      sg.at(ni - 2, nh - 1).x(), pole.x(), sg.at(ni - 2, nh - 1).y(), r.min_jacobian,
+      g.report.negative_cells, g.report.min_jacobian, g.report.max_expansion_ratio);
 }
