@@ -60,6 +60,11 @@ constexpr int kPolarRings = 3;
 constexpr int kCapSweeps = 12;        // frontal smoothing sweeps of the polar caps
 constexpr int kOuterSweeps = 200;     // Laplace sweeps evening out the outer points
 constexpr double kOuterReach = 0.15;  // marching distance (Lpp) that aims the outer points
+// Near the waterplane: share of a row's depth gap to the row above (at the wall) that a rising
+// marched line keeps under a line whose rise was cut (see pass 1 in build_once). At 0.1 it never
+// acts on the parents or KVLCC2 coarse (their closest rows keep 0.148 of their gap); 0.25 would
+// move 39 marching steps of each parent's medium grid.
+constexpr double kRiseGapKeep = 0.1;
 // Finite-volume repair of the near-wall layers (see build_once).
 constexpr int kRepairLayers = 3;       // point layers above the wall checked (cells k 0..2)
 constexpr int kRepairRounds = 8;       // raises of the thickening factor
@@ -267,6 +272,10 @@ HullGrid build_once(const nurbs::HullSurface& hull, const GridSettings& st, int 
   // Pass 1: the marching direction of every step at every wall point, along the progressively
   // smoothed normals (positions follow in march_all).
   std::vector<Point3> dirs(nhalf * static_cast<std::size_t>(nk), Point3::Zero());
+  // Per wall point: whether this step's upward part was cut, and the z of the unthickened march.
+  std::vector<char> cut(nhalf, 0);
+  std::vector<double> depth(nhalf);
+  for (std::size_t n = 0; n < nhalf; ++n) depth[n] = sg.points[n].z();
   for (int k = 0; k < nk; ++k) {
     const double dk = d[static_cast<std::size_t>(k)];
     if (k > 0) {
@@ -283,15 +292,40 @@ HullGrid build_once(const nurbs::HullSurface& hull, const GridSettings& st, int 
       // bulb tops point up): ramped in over one surface spacing so the wall layers stay normal.
       const double ramp = std::min(1.0, dk / h_surf);
       const int m_wl = std::max(2, nh / 3);
+      Point3* step = &dirs[nhalf * static_cast<std::size_t>(k)];
       for (int i = 0; i < ni; ++i)
         for (int h = 0; h < nh; ++h) {
           const std::size_t n = static_cast<std::size_t>(i + ni * h);
           Point3 dir = N[n];
           const double beta = std::clamp(1.5 - static_cast<double>(nh - 1 - h) / m_wl, 0.0, 1.0);
-          dir.z() -= ramp * beta * std::max(0.0, dir.z());
+          const double up = ramp * beta * std::max(0.0, dir.z());
+          dir.z() -= up;
+          cut[n] = up > 0.0 ? 1 : 0;
           if (i > 0 && i < ni - 1) dir.normalize();
-          dirs[n + nhalf * static_cast<std::size_t>(k)] = dir;
+          step[n] = dir;
         }
+      // The removal grows up the girth, so a line keeps more of its rise than the line above
+      // it; where the rows lie close in depth and apart along x (KCS's bow cap rings over the
+      // bulb's neck, 2-4 cm under the waterplane) the lower line overtook the upper one in z
+      // and the cells between them turned inside out. Downward from the waterline, a rising
+      // line under a line whose rise was cut keeps at least kRiseGapKeep of the rows' depth
+      // gap at the wall (its own rise cut as far as needed, then limiting the line below).
+      for (int i = 1; i + 1 < ni; ++i)
+        for (int h = nh - 2; h >= 0; --h) {
+          const std::size_t n = static_cast<std::size_t>(i + ni * h);
+          const std::size_t above = n + static_cast<std::size_t>(ni);
+          const double gap0 = sg.points[above].z() - sg.points[n].z();
+          Point3& dir = step[n];
+          if (!cut[above] || !(gap0 > 0.0) || dir.z() <= 0.0) continue;
+          const double z_above = depth[above] + dd * step[above].z();
+          const double rise = std::max(0.0, (z_above - kRiseGapKeep * gap0 - depth[n]) / dd);
+          if (rise >= dir.z()) continue;
+          const double across = std::hypot(dir.x(), dir.y());
+          const double scale = across > 0.0 ? std::sqrt(1.0 - rise * rise) / across : 0.0;
+          dir = Point3(scale * dir.x(), scale * dir.y(), rise);
+          cut[n] = 1;
+        }
+      for (std::size_t n = 0; n < nhalf; ++n) depth[n] += dd * step[n].z();
     }
   }
   // Wall distances per wall point: d_k scaled by f near the wall, d_k (1 + (f - 1) / (1 + d_k /

@@ -353,3 +353,56 @@ TEST(SharedHullKcs, SternPoleRingKeelOnTheSternpostAndAPositiveWallLayerAtCoarse
 TEST(SharedHullKcs, SternPoleRingKeelOnTheSternpostAndAPositiveWallLayerAtMedium) {
   check_kcs_stern_wall_layer(grid::GridLevel::Medium);
 }
+
+// KCS's bow: near the waterplane the marched lines lose the upward part of their direction, by a
+// share that grows up the girth (docs/grid.md, "Volume grid and defaults"). On the bow cap rings
+// next to the pole the rows over the bulb's neck lie 2-4 cm under the waterplane and apart along
+// x; the lower lines kept more of their rise, overtook the upper ones in depth at k 22-27, and
+// the cells between them turned inside out (coarse 22 cells after the off-wall untangling,
+// medium 210 over the bow). With the rise of a line limited under a line whose rise was cut, no
+// cell at the bow (stations up to mid-ship) is non-positive or fails its face pyramids, at
+// coarse nowhere at all. The grids still fail the gate on expansion ratios (docs/grid.md).
+static void check_kcs_bow_volume(grid::GridLevel level, bool whole_grid) {
+  const auto path = std::filesystem::path(HULLOPT_SHARED_DIR) / "reference/hulls/kcs/ship_kcs.igs";
+  if (!std::filesystem::exists(path))
+    GTEST_SKIP() << path << " not found: the shared reference hulls are not checked out";
+  const auto hull = ship_frame_hull(path, 0.3418);
+  grid::GridSettings st;
+  st.cells = grid::cell_counts(level);
+  const auto g = grid::build_hull_grid_unchecked(hull, st);
+  const auto pos = grid::positive_cells(g.grid);
+  const auto pyr = grid::pyramid_valid_cells(g.grid);
+  const int ci = g.grid.ni - 1, cj = g.grid.nj - 1, ck = g.grid.nk - 1;
+  int bad_bow = 0;
+  std::string first;
+  for (int k = 0; k < ck; ++k)
+    for (int j = 0; j < cj; ++j)
+      for (int i = 0; i < ci / 2; ++i) {
+        const std::size_t c = static_cast<std::size_t>(i + ci * (j + cj * k));
+        if (pos[c] && pyr[c]) continue;
+        if (bad_bow++ == 0)
+          first = "cell (i " + std::to_string(i) + ", j " + std::to_string(j) + ", k " +
+                  std::to_string(k) + ")";
+      }
+  EXPECT_EQ(bad_bow, 0) << "first failing bow cell " << first;
+  if (whole_grid) {
+    EXPECT_EQ(g.report.negative_cells, 0u)
+        << (g.report.failures.empty() ? "" : g.report.failures.front());
+    EXPECT_EQ(g.report.negative_pyramids, 0u);
+    EXPECT_GT(g.report.min_jacobian, 0.0);
+    EXPECT_EQ(g.report.folded_faces, 0u);
+  }
+  std::printf(
+      "KCS: %d failing bow cells; whole grid %zu non-positive cells, %zu failing face pyramids, "
+      "min Jacobian %.4f, max expansion %.1f (%s)\n",
+      bad_bow, g.report.negative_cells, g.report.negative_pyramids, g.report.min_jacobian,
+      g.report.max_expansion_ratio, g.report.max_expansion_at.c_str());
+}
+
+TEST(SharedHullKcs, BowLinesKeepTheirDepthOrderAndEveryCellIsPositiveAtCoarse) {
+  check_kcs_bow_volume(grid::GridLevel::Coarse, true);
+}
+
+TEST(SharedHullKcs, BowLinesKeepTheirDepthOrderAndEveryBowCellIsPositiveAtMedium) {
+  check_kcs_bow_volume(grid::GridLevel::Medium, false);
+}
