@@ -11,6 +11,8 @@
 #include "hullopt/selfprop/blade_element.hpp"
 #include "hullopt/selfprop/interactive.hpp"
 
+#include "tanker_screw_geometry.hpp"
+
 using namespace hullopt::selfprop;
 
 namespace {
@@ -18,15 +20,7 @@ namespace {
 constexpr double pi = std::numbers::pi;
 
 PropellerGeometry tanker_screw(Rotation rot = Rotation::Clockwise) {
-  PropellerGeometry g;
-  g.diameter = 0.25;
-  g.hub_ratio = 0.167;
-  g.centre = Eigen::Vector3d(1.0, 0.0, -0.1);
-  g.blades = 4;
-  g.ae_a0 = 0.431;
-  g.p_d = 0.7212;
-  g.rotation = rot;
-  return g;
+  return hullopt::test::tanker_screw_geometry(rot);
 }
 
 BladeSections ideal_helicoid(const PropellerGeometry& g, double p_d) {

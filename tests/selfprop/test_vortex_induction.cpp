@@ -17,6 +17,8 @@
 #include "hullopt/selfprop/open_water.hpp"
 #include "hullopt/selfprop/vortex_induction.hpp"
 
+#include "tanker_screw_geometry.hpp"
+
 using namespace hullopt::selfprop;
 
 namespace {
@@ -24,15 +26,7 @@ namespace {
 constexpr double pi = std::numbers::pi;
 
 PropellerGeometry tanker_screw(Rotation rot = Rotation::Clockwise) {
-  PropellerGeometry g;
-  g.diameter = 0.25;
-  g.hub_ratio = 0.167;
-  g.centre = Eigen::Vector3d(1.0, 0.0, -0.1);
-  g.blades = 4;
-  g.ae_a0 = 0.431;
-  g.p_d = 0.7212;
-  g.rotation = rot;
-  return g;
+  return hullopt::test::tanker_screw_geometry(rot);
 }
 
 struct RowSums {
