@@ -163,16 +163,18 @@ TEST(StudyConfig, ResultDefiningJsonIgnoresWorkers) {
   EXPECT_EQ(st::result_defining_json(a), st::result_defining_json(f));
   EXPECT_NE(st::result_defining_json(a), st::result_defining_json(g));
   // The vortex induction is a different study; momentum (the default) keeps the old identity.
-  const auto v = st::parse_study(
-      two_parents() + "[selfprop]\npropeller_model = \"interactive\"\npropeller_induction = "
-                      "\"vortex\"\n",
-      kFile);
-  const auto m = st::parse_study(
-      two_parents() + "[selfprop]\npropeller_model = \"interactive\"\npropeller_induction = "
-                      "\"momentum\"\n",
-      kFile);
-  const auto im = st::parse_study(two_parents() + "[selfprop]\npropeller_model = \"interactive\"\n",
-                                  kFile);
+  const auto v =
+      st::parse_study(two_parents() +
+                          "[selfprop]\npropeller_model = \"interactive\"\npropeller_induction = "
+                          "\"vortex\"\n",
+                      kFile);
+  const auto m =
+      st::parse_study(two_parents() +
+                          "[selfprop]\npropeller_model = \"interactive\"\npropeller_induction = "
+                          "\"momentum\"\n",
+                      kFile);
+  const auto im =
+      st::parse_study(two_parents() + "[selfprop]\npropeller_model = \"interactive\"\n", kFile);
   EXPECT_EQ(v.selfprop.propeller_induction, "vortex");
   EXPECT_EQ(st::result_defining_json(m), st::result_defining_json(im));
   EXPECT_NE(st::result_defining_json(v), st::result_defining_json(im));
