@@ -91,7 +91,7 @@ struct SelfPropSpec {
   int rans_iterations = 50;        // RANS iterations between propeller-rate updates
   double flow_tolerance = 1e-3;    // R_T(SP), K_T, K_Q settled within this over flow_window
   int flow_window = 150;           // RANS iterations over which the flow must have settled
-  std::string propeller_model = "prescribed";  // prescribed | interactive (docs/selfprop.md)
+  std::string propeller_model = "prescribed";    // prescribed | interactive (docs/selfprop.md)
   std::string propeller_induction = "momentum";  // interactive model: momentum | vortex
   double load_relaxation = 1.0;  // propeller load under-relaxation ω in (0, 1] (docs/selfprop.md)
 };
