@@ -803,6 +803,18 @@ SurfaceGrid make_surface_grid(const nurbs::HullSurface& hull, const HullProjecto
     const double d = v.sdir * (v.xc - p.x());
     return Point2(v.d0 * p.y() / d, v.zc + v.d0 * (p.z() - v.zc) / d);
   };
+  // The point of the ray from C through image f at x, and the hull on that ray nearest to it.
+  auto ray_guess = [](const View& v, const Point2& f, double x) {
+    const double d = v.sdir * (v.xc - x);
+    return Point3(x, f.x() * d / v.d0, v.zc + (f.y() - v.zc) * d / v.d0);
+  };
+  auto ray_lift = [&](const View& v, const Point2& f, const Point3& guess,
+                      const HullProjector::Hit* start) {
+    Point3 r0(f.x() * v.sdir, v.d0, 0.0), r1((f.y() - v.zc) * v.sdir, 0.0, v.d0);
+    const double c0 = f.x() * v.sdir * v.xc, c1 = v.d0 * v.zc + (f.y() - v.zc) * v.sdir * v.xc;
+    const double n0 = r0.norm(), n1 = r1.norm();
+    return projector.lift_line(r0 / n0, c0 / n0, r1 / n1, c1 / n1, guess, start);
+  };
   // Central lift of image f: the hull on the ray from C (a waterline point: on z = 0 at the x
   // its b gives); frontal lifts below.
   auto put_central = [&](int i, int h, Point2 f, double x_guess) {
@@ -825,12 +837,8 @@ SurfaceGrid make_surface_grid(const nurbs::HullSurface& hull, const HullProjecto
         hit = projector.lift_line({1, 0, 0}, x, {0, 0, 1}, 0.0, guess, start);
       }
     } else {
-      const double d = v.sdir * (v.xc - x_guess);
-      guess = {x_guess, f.x() * d / v.d0, v.zc + (f.y() - v.zc) * d / v.d0};
-      Point3 r0(f.x() * v.sdir, v.d0, 0.0), r1((f.y() - v.zc) * v.sdir, 0.0, v.d0);
-      const double c0 = f.x() * v.sdir * v.xc, c1 = v.d0 * v.zc + (f.y() - v.zc) * v.sdir * v.xc;
-      const double n0 = r0.norm(), n1 = r1.norm();
-      hit = projector.lift_line(r0 / n0, c0 / n0, r1 / n1, c1 / n1, guess, start);
+      guess = ray_guess(v, f, x_guess);
+      hit = ray_lift(v, f, guess, start);
     }
     if (!hit) {
       put(i, h, guess);
@@ -857,6 +865,93 @@ SurfaceGrid make_surface_grid(const nurbs::HullSurface& hull, const HullProjecto
     if (h == nh - 1) hit->point.z() = 0.0;
     hits[n] = *hit;
     set(i, h, *hit);
+  };
+
+  // Transom stern (a central view whose waterline ends at a transom: KVLCC2's stern). Seen from
+  // C the transom is seen face on and the counter under it at a glancing angle, so rings at
+  // equal image fractions lie 3 cm from the pole on the transom but up to 11 cm on the counter
+  // (ring 2 of 17 at medium size), and the cells between ring 2 on the counter and ring 1 on
+  // the transom fold off the wall (48 cells, i 78, k 5-26). The first rings q < m (m = n / 4)
+  // are put along each image ray at 3D arc lengths t(q) = delta q + (A - delta m) (q / m)^2 from
+  // the pole: delta the waterline's ring spacing (rings next to the pole at a common distance
+  // from it), A the arc length to ring m (which stays). The keel row by its arc along the
+  // profile through its own points (a lift along the centreplane ray does not converge there).
+  auto pole_rings_by_distance = [&](const Cap& cap, int n) {
+    const View& v = views[1];
+    const int m = n / 4;
+    if (m < 2) return;
+    const int im = ni - 1 - m;
+    double total = 0.0;
+    for (std::size_t k = 1; k < v.waterline.size(); ++k)
+      total += (v.waterline[k] - v.waterline[k - 1]).norm();
+    const double delta = total / n;
+    // The arc length at ring q of a line of length A.
+    auto target = [&](int q, double A) {
+      const double sq = static_cast<double>(q) / m;
+      return std::clamp(delta * q + (A - delta * m) * sq * sq, 0.0, A);
+    };
+    // The fraction a along segment seg - 1 .. seg of a polyline with arc lengths arc at t.
+    auto locate = [](const std::vector<double>& arc, double t) {
+      std::size_t seg = 1;
+      while (seg + 1 < arc.size() && arc[seg] < t) ++seg;
+      const double len = arc[seg] - arc[seg - 1];
+      return std::pair{seg, len > 0 ? std::clamp((t - arc[seg - 1]) / len, 0.0, 1.0) : 0.0};
+    };
+    const Point2 p0 = image(v, cap.pole);
+    {  // keel row: along the profile through the keel points of rings 0 .. m
+      std::vector<Point3> kp;
+      std::vector<double> ka;
+      for (int q = 0; q <= m; ++q) {
+        kp.push_back(g.at(ni - 1 - q, 0));
+        ka.push_back(q == 0 ? 0.0 : ka.back() + (kp.back() - kp[kp.size() - 2]).norm());
+      }
+      std::vector<HullProjector::Hit> keel;
+      double prev = 0.0;
+      for (int q = 1; q < m; ++q) {
+        prev = std::max(prev, target(q, ka.back()));
+        const auto [seg, a] = locate(ka, prev);
+        const Point3 pt = kp[seg - 1] + a * (kp[seg] - kp[seg - 1]);
+        HullProjector::Hit hk = projector.project_constrained(pt, true, false);
+        hk.point.y() = 0.0;
+        if ((hk.point - pt).norm() > tol) hk.point = pt;
+        keel.push_back(hk);
+      }
+      for (int q = 1; q < m; ++q) {
+        const std::size_t id = static_cast<std::size_t>(ni - 1 - q);
+        hits[id] = keel[static_cast<std::size_t>(q - 1)];
+        set(ni - 1 - q, 0, hits[id]);
+        front[id] = image(v, hits[id].point);
+      }
+    }
+    // Girth rays (the waterline row is laid out by arc length already): sampled at 48 image
+    // points from the pole to ring m, each lifted from the previous.
+    const int samples = 48;
+    for (int h = 1; h + 1 < nh; ++h) {
+      const Point2 fm = front[static_cast<std::size_t>(im + ni * h)];
+      const double xm = g.at(im, h).x();
+      std::vector<Point2> fs{p0};
+      std::vector<Point3> ps{cap.pole};
+      std::vector<double> arc{0.0};
+      std::optional<HullProjector::Hit> last;
+      for (int k = 1; k <= samples; ++k) {
+        const double t = static_cast<double>(k) / samples;
+        const Point2 f = p0 + t * (fm - p0);
+        last = ray_lift(v, f, ray_guess(v, f, cap.pole.x() + t * (xm - cap.pole.x())),
+                        last ? &*last : nullptr);
+        if (!last) break;
+        arc.push_back(arc.back() + (last->point - ps.back()).norm());
+        ps.push_back(last->point);
+        fs.push_back(f);
+      }
+      if (!last) continue;  // the ray keeps its image-fraction rings
+      double prev = 0.0;
+      for (int q = 1; q < m; ++q) {
+        prev = std::max(prev, target(q, arc.back()));
+        const auto [seg, a] = locate(arc, prev);
+        put_central(ni - 1 - q, h, fs[seg - 1] + a * (fs[seg] - fs[seg - 1]),
+                    ps[seg - 1].x() + a * (ps[seg].x() - ps[seg - 1].x()));
+      }
+    }
   };
 
   // Cap stations: the boundary section scaled by s towards the pole, lifted onto the hull.
@@ -947,6 +1042,7 @@ SurfaceGrid make_surface_grid(const nurbs::HullSurface& hull, const HullProjecto
         set(i, 0, hk);
         front[static_cast<std::size_t>(i)] = image(views[1], hk.point);
       }
+    if (!is_bow && views[1].central && !views[1].waterline.empty()) pole_rings_by_distance(cap, n);
   };
   fill_cap(bow, true);
   fill_cap(stern, false);

@@ -403,3 +403,42 @@ TEST(SharedHullKvlcc2, SternTransomWaterlineRingsAndAPositiveWallLayerAtMedium) 
       sg.at(ni - 2, nh - 1).x(), pole.x(), sg.at(ni - 2, nh - 1).y(), r.min_jacobian,
       g.report.negative_cells, g.report.min_jacobian, g.report.max_expansion_ratio);
 }
+
+// KVLCC2's stern cap at medium size, the rings next to the transom pole. Seen from the view
+// point the transom is seen face on and the counter under it at a glancing angle, so rings at
+// equal image fractions lay 3 cm from the pole on the transom but 11 cm on the counter (ring 2:
+// keel point at x 5.522 m, girth point h 12 at 0.030 m from the pole), and 48 cells between
+// ring 2 on the counter and ring 1 on the transom were non-positive (i 78, k 5-26). Put at a
+// common 3D distance from the pole near it (docs/grid.md, "Transom pole rings"), ring 2's
+// points lie within a factor 2.5 of one distance from the pole, and no cell of the whole grid
+// is non-positive. (The grid still fails the gate on face pyramids and the i expansion at the
+// keel, docs/grid.md.)
+TEST(SharedHullKvlcc2, SternTransomPoleRingsAtOneDistanceAndNoNonPositiveCellAtMedium) {
+  const auto path =
+      std::filesystem::path(HULLOPT_SHARED_DIR) / "reference/hulls/kvlcc2/ship_kvlcc2.igs";
+  if (!std::filesystem::exists(path))
+    GTEST_SKIP() << path << " not found: the shared reference hulls are not checked out";
+  const auto hull = ship_frame_hull(path, 0.3586);
+  const auto counts = grid::cell_counts(grid::GridLevel::Medium);
+  const int ni = counts.i + 1, nh = counts.j / 2 + 1;
+  const grid::detail::HullProjector projector(hull);
+  const auto sg = grid::detail::make_surface_grid(hull, projector, ni, nh, std::nullopt);
+  const auto& pole = sg.at(ni - 1, 0);
+  double lo = std::numeric_limits<double>::infinity(), hi = 0.0;
+  for (int h = 0; h < nh; ++h) {
+    const double d = (sg.at(ni - 3, h) - pole).norm();
+    lo = std::min(lo, d), hi = std::max(hi, d);
+  }
+  EXPECT_LT(hi, 2.5 * lo) << "ring 2 from " << lo << " to " << hi << " m from the pole";
+  grid::GridSettings st;
+  st.cells = counts;
+  const auto g = grid::build_hull_grid_unchecked(hull, st);
+  EXPECT_EQ(g.report.negative_cells, 0u)
+      << (g.report.failures.empty() ? "" : g.report.failures.front());
+  EXPECT_GT(g.report.min_jacobian, 0.0);
+  std::printf(
+      "KVLCC2 medium: ring 2 %.4f .. %.4f m from the stern pole; whole grid %zu non-positive "
+      "cells, min Jacobian %.5f, %zu failing face pyramids, max expansion %.2f\n",
+      lo, hi, g.report.negative_cells, g.report.min_jacobian, g.report.negative_pyramids,
+      g.report.max_expansion_ratio);
+}
