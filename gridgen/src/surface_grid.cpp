@@ -582,6 +582,8 @@ constexpr double kMinCapCorner = 0.15;
 constexpr int kUntangleSweeps = 60;
 // Sweeps of the surface-ray cap's stations along their rays.
 constexpr int kRaySlideSweeps = 40;
+// Image Laplace sweeps of a transom stern's perspective cap (checked every 5).
+constexpr int kTransomImageSweeps = 40;
 }  // namespace
 
 // The middle stations need not be filled yet (one-sided normals at the cap boundary stations).
@@ -1459,6 +1461,37 @@ SurfaceGrid make_surface_grid(const nurbs::HullSurface& hull, const HullProjecto
         }
       std::tie(g.points, g.normals, hits, front, views) = state;
       active = 3;
+      // Transom stern (KVLCC2): near the cap boundary the skeg and stern bulb are a deep narrow
+      // slot in the image, and straight image rays run down it nearly parallel to its side
+      // (poor quads, corner sines 0.001-0.15, and folded face pyramids off the wall above
+      // them). A plain Laplace of the image grid, the boundary station, the rings next to the
+      // pole (laid out by 3D distance), the keel and the waterline fixed, bends the rays across
+      // the slot; kept only while no quad is reflex and the poor quads are fewer.
+      if (!is_bow && views[1].central && !views[1].waterline.empty()) {
+        const int n = na, m = n / 4;
+        CapTangle best = tangled_cap_quads(g, nullptr, mask);
+        auto kept = std::tuple{g.points, g.normals, hits, front};
+        for (int sweep = 1; sweep <= kTransomImageSweeps; ++sweep) {
+          for (int q = n - 1; q > m; --q) {
+            const int i = ni - 1 - q;
+            for (int h = 1; h + 1 < nh; ++h) {
+              auto fr = [&](int ii, int hh) {
+                return front[static_cast<std::size_t>(ii + ni * hh)];
+              };
+              const Point2 f = fr(i, h);
+              const Point2 avg = 0.25 * (fr(i - 1, h) + fr(i + 1, h) + fr(i, h - 1) + fr(i, h + 1));
+              put_central(i, h, f + 0.5 * (avg - f), g.at(i, h).x());
+            }
+          }
+          if (sweep % 5 != 0) continue;
+          const CapTangle t = tangled_cap_quads(g, nullptr, mask);
+          if (t.reflex == 0 && t.poor < best.poor) {
+            best = t;
+            kept = std::tuple{g.points, g.normals, hits, front};
+          }
+        }
+        std::tie(g.points, g.normals, hits, front) = kept;
+      }
     }
   if (cap_rays == CapRays::Always || (cap_rays == CapRays::WhereFrontalFails && !frontal_ok))
     for (int c = 0; c < 2; ++c) {

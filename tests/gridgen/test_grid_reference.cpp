@@ -495,3 +495,33 @@ TEST(SharedHullKvlcc2, SternTransomPoleRingsAtOneDistanceAndNoNonPositiveCellAtM
       lo, hi, g.report.negative_cells, g.report.min_jacobian, g.report.negative_pyramids,
       g.report.max_expansion_ratio);
 }
+
+// KVLCC2 medium's stern cap: near the cap boundary the skeg and stern bulb are a narrow slot in
+// the image and straight image rays run down it (poor quads, and 14 face pyramids off the wall
+// over them, i 69-73, k 27-31). The image Laplace of the transom cap bends the rays across the
+// slot: no reflex stern quad, fewer than the 49 poor quads as laid out, no failing pyramid.
+TEST(SharedHullKvlcc2, SternTransomImageLaplaceClearsTheSlotPyramidsAtMedium) {
+  const auto path =
+      std::filesystem::path(HULLOPT_SHARED_DIR) / "reference/hulls/kvlcc2/ship_kvlcc2.igs";
+  if (!std::filesystem::exists(path))
+    GTEST_SKIP() << path << " not found: the shared reference hulls are not checked out";
+  const auto hull = ship_frame_hull(path, 0.3586);
+  const auto counts = grid::cell_counts(grid::GridLevel::Medium);
+  const int ni = counts.i + 1, nh = counts.j / 2 + 1;
+  const grid::detail::HullProjector projector(hull);
+  const auto sg = grid::detail::make_surface_grid(hull, projector, ni, nh, std::nullopt);
+  const auto t = grid::detail::tangled_cap_quads(sg, nullptr, 2);
+  EXPECT_EQ(t.reflex, 0);
+  EXPECT_LT(t.poor, 49);
+  grid::GridSettings st;
+  st.cells = counts;
+  const auto g = grid::build_hull_grid_unchecked(hull, st);
+  EXPECT_EQ(g.report.negative_cells, 0u);
+  EXPECT_EQ(g.report.negative_pyramids, 0u)
+      << (g.report.fv_failures.empty() ? "" : g.report.fv_failures.front());
+  std::printf(
+      "KVLCC2 medium: stern cap %d reflex, %d poor quads; %zu non-positive cells, %zu failing "
+      "face pyramids, max expansion %.2f (%s)\n",
+      t.reflex, t.poor, g.report.negative_cells, g.report.negative_pyramids,
+      g.report.max_expansion_ratio, g.report.max_expansion_at.c_str());
+}
