@@ -50,9 +50,9 @@ void corner_measures(const StructuredGrid& g, int i, int j, int k, int hand, dou
 // the smallest corner Jacobian of their cells (compass search, step a quarter of the shortest
 // edge, halved when no move helps), keel points in y = 0, waterline points in z = 0, port the
 // mirror of starboard. Wall and first-layer points never move (first-cell height and wall
-// angle unchanged); a grid without failing cells, or with a failing wall-layer cell (a surface
-// grid defect no move above the first layer can cure), is never touched. Returns the failing
-// cells.
+// angle unchanged); a grid without failing cells is never touched, nor are the columns over a
+// failing wall-layer cell (a surface grid defect no move above the first layer can cure).
+// Returns the failing cells.
 int untangle_off_wall(StructuredGrid& g, int nh, const QualityLimits& limits) {
   const int ni = g.ni, nj = g.nj, nk = g.nk;
   const int hand = handedness(g);
@@ -72,10 +72,29 @@ int untangle_off_wall(StructuredGrid& g, int nh, const QualityLimits& limits) {
   int best = failing(bad);
   if (best == 0) return 0;
   // A failing wall-layer cell sits on an inverted or degenerate wall quad (the surface grid):
-  // nothing above the first layer can make it valid, so the grid fails whatever is done here.
+  // nothing above the first layer can make it valid, and the column above it fails with it.
+  // Those columns (and their neighbours) are left out, but failing cells elsewhere are still
+  // untangled: skipping the whole grid made a distant cell (KCS's bow, k 17-27) depend on a
+  // wall cell at the other end of the ship.
+  std::vector<char> dead(static_cast<std::size_t>((ni - 1) * (nj - 1)), 0);
+  bool any_dead = false;
   for (int j = 0; j + 1 < nj; ++j)
     for (int i = 0; i + 1 < ni; ++i)
-      if (bad[static_cast<std::size_t>(i + (ni - 1) * j)]) return best;
+      if (bad[static_cast<std::size_t>(i + (ni - 1) * j)]) {
+        any_dead = true;
+        for (int dj = -1; dj <= 1; ++dj)
+          for (int di = -1; di <= 1; ++di)
+            if (i + di >= 0 && i + di + 1 < ni && j + dj >= 0 && j + dj + 1 < nj)
+              dead[static_cast<std::size_t>(i + di + (ni - 1) * (j + dj))] = 1;
+      }
+  auto live = [&](std::size_t c) {
+    return !any_dead || !dead[c % static_cast<std::size_t>((ni - 1) * (nj - 1))];
+  };
+  {
+    bool work = false;
+    for (std::size_t c = 0; c < bad.size() && !work; ++c) work = bad[c] && live(c);
+    if (!work) return best;
+  }
   StructuredGrid best_grid = g;
   std::vector<char> region(g.points.size(), 0);
   // Starboard points only (j >= nh - 1); the port mirror follows.
@@ -89,7 +108,7 @@ int untangle_off_wall(StructuredGrid& g, int nh, const QualityLimits& limits) {
     for (int k = 0; k + 1 < nk; ++k)
       for (int j = 0; j + 1 < nj; ++j)
         for (int i = 0; i + 1 < ni; ++i, ++c)
-          if (bad[c])
+          if (bad[c] && live(c))
             for (int d = 0; d < 8; ++d) add(i + (d & 1), j + ((d >> 1) & 1), k + (d >> 2));
     for (int ring = 0; ring <= round; ++ring) {
       const std::vector<char> r0 = region;

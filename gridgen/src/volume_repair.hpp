@@ -10,8 +10,9 @@ namespace hullopt::grid::detail {
 /// an O-O grid, j = nh - 1 the keel row in y = 0, j = nj - 1 (and its mirror j = 0) the waterline
 /// rows in z = 0, port (j < nh - 1) the mirror of starboard, to raise the smallest corner
 /// Jacobian of their cells; wall (k = 0), first-layer (k = 1), polar and outer points stay put.
-/// A grid without failing cells, or with a failing cell in the wall layer (k = 0: an inverted
-/// wall quad, which no move above the first layer can cure), is left as it is. Returns the cells
+/// A grid without failing cells is left as it is, and so are the columns (with their
+/// neighbours) over a failing wall-layer cell (k = 0: an inverted wall quad, which no move above
+/// the first layer can cure); failing cells elsewhere are still untangled. Returns the cells
 /// still failing (cell test and, when the limits gate it, the face pyramids).
 int untangle_off_wall(StructuredGrid& grid, int nh, const QualityLimits& limits);
 

@@ -282,6 +282,54 @@ TEST(VolumeRepair, UntanglesAFoldOffTheWallAndLeavesValidGridsAlone) {
   EXPECT_EQ(wall.points, before);
 }
 
+// An inverted wall-layer cell at one end of the block must not stop the untangling of a fold at
+// the other end (the whole grid used to be skipped: KCS's bow columns then depended on a wall
+// cell at the stern).
+TEST(VolumeRepair, UntanglesAFoldAwayFromAnInvertedWallCell) {
+  grid::StructuredGrid g;
+  g.ni = 17, g.nj = 9, g.nk = 8;
+  const int nh = 5;
+  g.points.resize(static_cast<std::size_t>(g.ni * g.nj * g.nk));
+  for (int k = 0; k < g.nk; ++k)
+    for (int j = 0; j < g.nj; ++j)
+      for (int i = 0; i < g.ni; ++i)
+        g.point(i, j, k) = Eigen::Vector3d(0.125 * i, -1.0 + 0.25 * j, -1.0 - 0.125 * k);
+  for (int s = 0; s < 6; ++s) g.fill_tags(static_cast<Side>(s), Boundary::FarField);
+  g.fill_tags(Side::KMin, Boundary::Wall);
+  const auto original = g.points;
+  g.point(4, 6, 3).x() += 0.2;  // the fold off the wall, as in the test above
+  g.point(4, 2, 3).x() += 0.2;
+  g.point(13, 6, 1).z() = -0.9;  // the wall-layer defect, 9 cells away
+  g.point(13, 2, 1).z() = -0.9;
+  auto fails_near = [&](int i0, int i1) {
+    std::size_t n = 0, c = 0;
+    const auto pos = grid::positive_cells(g, 0.0);
+    for (int k = 0; k + 1 < g.nk; ++k)
+      for (int j = 0; j + 1 < g.nj; ++j)
+        for (int i = 0; i + 1 < g.ni; ++i, ++c)
+          if (!pos[c] && i >= i0 && i <= i1) ++n;
+    return n;
+  };
+  ASSERT_GT(fails_near(0, 8), 0u);
+  ASSERT_GT(fails_near(9, 15), 0u);
+  EXPECT_GT(grid::detail::untangle_off_wall(g, nh, {}), 0);  // the wall cells still fail
+  EXPECT_EQ(fails_near(0, 8), 0u);
+  EXPECT_GT(fails_near(9, 15), 0u);
+  for (int k = 0; k < g.nk; ++k)
+    for (int j = 0; j < g.nj; ++j)
+      for (int i = 0; i < g.ni; ++i) {
+        const auto& p = g.point(i, j, k);
+        const auto& m = g.point(i, g.nj - 1 - j, k);
+        EXPECT_EQ(p.x(), m.x());
+        EXPECT_EQ(p.y(), -m.y());
+        EXPECT_EQ(p.z(), m.z());
+        if (k <= 1 && i != 13) {
+          EXPECT_EQ(p, original[static_cast<std::size_t>(i + g.ni * (j + g.nj * k))])
+              << i << " " << j << " " << k;
+        }
+      }
+}
+
 using hullopt::test::twisted_wall_cell;
 
 TEST(FiniteVolume, FacePyramidsOfACubeAreOneSixthAndFacesFlatAndOrthogonal) {
