@@ -228,14 +228,13 @@ TEST(Quality, WaterlineRowsAreMeasuredAgainstTheNormalInTheWaterplane) {
   EXPECT_FALSE(o.passed);
 }
 
-// A mirror-symmetric O-O-like block (y from -1 to 1, keel row j = nh - 1 on y = 0, k outward
-// along -z) with one point above the first layer pushed past its i + 1 neighbour (and its port
-// mirror): the untangling must give positive cells again without moving the wall, the first
-// layer or anything far from the fold, keep the mirror symmetry, and leave a valid grid alone.
-TEST(VolumeRepair, UntanglesAFoldOffTheWallAndLeavesValidGridsAlone) {
+namespace {
+
+// A mirror-symmetric O-O-like block for the untangling tests: ni × 9 × 8 points, y from -1 to
+// 1 (keel row j = 4 on y = 0), k outward along -z from the wall at k = 0.
+grid::StructuredGrid mirror_block(int ni) {
   grid::StructuredGrid g;
-  g.ni = 9, g.nj = 9, g.nk = 8;
-  const int nh = 5;
+  g.ni = ni, g.nj = 9, g.nk = 8;
   g.points.resize(static_cast<std::size_t>(g.ni * g.nj * g.nk));
   for (int k = 0; k < g.nk; ++k)
     for (int j = 0; j < g.nj; ++j)
@@ -243,6 +242,18 @@ TEST(VolumeRepair, UntanglesAFoldOffTheWallAndLeavesValidGridsAlone) {
         g.point(i, j, k) = Eigen::Vector3d(0.125 * i, -1.0 + 0.25 * j, -1.0 - 0.125 * k);
   for (int s = 0; s < 6; ++s) g.fill_tags(static_cast<Side>(s), Boundary::FarField);
   g.fill_tags(Side::KMin, Boundary::Wall);
+  return g;
+}
+
+}  // namespace
+
+// A mirror-symmetric O-O-like block (y from -1 to 1, keel row j = nh - 1 on y = 0, k outward
+// along -z) with one point above the first layer pushed past its i + 1 neighbour (and its port
+// mirror): the untangling must give positive cells again without moving the wall, the first
+// layer or anything far from the fold, keep the mirror symmetry, and leave a valid grid alone.
+TEST(VolumeRepair, UntanglesAFoldOffTheWallAndLeavesValidGridsAlone) {
+  grid::StructuredGrid g = mirror_block(9);
+  const int nh = 5;
   grid::StructuredGrid valid = g;
   EXPECT_EQ(grid::detail::untangle_off_wall(valid, nh, {}), 0);
   EXPECT_EQ(valid.points, g.points);
@@ -286,16 +297,8 @@ TEST(VolumeRepair, UntanglesAFoldOffTheWallAndLeavesValidGridsAlone) {
 // the other end (the whole grid used to be skipped: KCS's bow columns then depended on a wall
 // cell at the stern).
 TEST(VolumeRepair, UntanglesAFoldAwayFromAnInvertedWallCell) {
-  grid::StructuredGrid g;
-  g.ni = 17, g.nj = 9, g.nk = 8;
+  grid::StructuredGrid g = mirror_block(17);
   const int nh = 5;
-  g.points.resize(static_cast<std::size_t>(g.ni * g.nj * g.nk));
-  for (int k = 0; k < g.nk; ++k)
-    for (int j = 0; j < g.nj; ++j)
-      for (int i = 0; i < g.ni; ++i)
-        g.point(i, j, k) = Eigen::Vector3d(0.125 * i, -1.0 + 0.25 * j, -1.0 - 0.125 * k);
-  for (int s = 0; s < 6; ++s) g.fill_tags(static_cast<Side>(s), Boundary::FarField);
-  g.fill_tags(Side::KMin, Boundary::Wall);
   const auto original = g.points;
   g.point(4, 6, 3).x() += 0.2;  // the fold off the wall, as in the test above
   g.point(4, 2, 3).x() += 0.2;

@@ -127,6 +127,18 @@ Propeller tanker_screw() {
   return default_tanker_propeller(5.5172, 0.3586);
 }
 
+// The interactive model with the loop's tolerances tight enough for the closed-form checks.
+Settings tight_interactive_settings() {
+  Settings s;
+  s.propeller_model = PropellerModel::Interactive;
+  s.iterations_per_update = 40;
+  s.towed_iterations = 10;
+  s.force_tolerance = 1e-4;
+  s.rate_tolerance = 1e-5;
+  s.max_updates = 200;
+  return s;
+}
+
 }  // namespace
 
 TEST(SelfPropulsionLoop, FindsTheClosedFormShipPoint) {
@@ -392,13 +404,7 @@ TEST(SelfPropulsionLoop, InteractiveModelFindsTheClosedFormShipPoint) {
   const ModelCase m = kvlcc2_model();
   const double t_ded = 0.2;
   AnalyticFlow flow(p.geometry, 4.2e-3, t_ded, m.c.rho, m.u0, m.lpp, 0.05);
-  Settings s;
-  s.propeller_model = PropellerModel::Interactive;
-  s.iterations_per_update = 40;
-  s.towed_iterations = 10;
-  s.force_tolerance = 1e-4;
-  s.rate_tolerance = 1e-5;
-  s.max_updates = 200;
+  Settings s = tight_interactive_settings();
   const SelfPropulsionResult r = run_self_propulsion(flow, p, m.c, s);
   ASSERT_TRUE(r.converged) << r.updates;
   ASSERT_TRUE(r.calibration.has_value());
@@ -442,13 +448,7 @@ TEST(SelfPropulsionLoop, VortexInductionFindsTheSameShipPointInAnAxisymmetricWak
   const Propeller p = tanker_screw();
   const ModelCase m = kvlcc2_model();
   const double t_ded = 0.2;
-  Settings s;
-  s.propeller_model = PropellerModel::Interactive;
-  s.iterations_per_update = 40;
-  s.towed_iterations = 10;
-  s.force_tolerance = 1e-4;
-  s.rate_tolerance = 1e-5;
-  s.max_updates = 200;
+  Settings s = tight_interactive_settings();
   AnalyticFlow flow_m(p.geometry, 4.2e-3, t_ded, m.c.rho, m.u0, m.lpp, 0.05);
   const SelfPropulsionResult rm = run_self_propulsion(flow_m, p, m.c, s);
   s.induction = Induction::Vortex;
