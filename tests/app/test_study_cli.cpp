@@ -141,13 +141,35 @@ TEST(StudyCli, KilledMidRunThenResumedGivesTheUninterruptedResult) {
   // Every progress line before the summary is JSON too.
   std::istringstream lines(resumed.out);
   std::string line;
-  int events = 0;
+  int events = 0, resumed_events = 0;
+  json last_resumed;
   while (std::getline(lines, line))
     if (!line.empty()) {
       const auto j = json::parse(line);
-      events += j.at("event") == "evaluation";
+      if (j.at("event") == "evaluation") {
+        ++events;
+        last_resumed = j;
+      }
+      if (j.at("event") == "resumed") {
+        ++resumed_events;
+        EXPECT_EQ(j.at("stored_evaluations").get<long>(), committed);
+      }
     }
   EXPECT_EQ(events, b.at("computed").get<int>());
+  EXPECT_EQ(resumed_events, 1);
+  // The resumed run's progress counts what the database answered too: its last line shows the
+  // uninterrupted run's state (done, infeasible, failed, best), not only this run's share.
+  json last_whole;
+  std::istringstream whole_lines(whole.out);
+  while (std::getline(whole_lines, line))
+    if (!line.empty()) {
+      const auto j = json::parse(line);
+      if (j.at("event") == "evaluation") last_whole = j;
+    }
+  ASSERT_FALSE(last_resumed.is_null());
+  ASSERT_FALSE(last_whole.is_null());
+  for (const char* key : {"done", "infeasible", "failed", "best"})
+    EXPECT_EQ(last_resumed.at(key), last_whole.at(key)) << key;
 
   // A changed study is not resumed into the old results.
   const fs::path changed = write_study(dir, "cut", "mutation_rate = 0.1\n");

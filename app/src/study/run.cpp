@@ -13,6 +13,7 @@
 #include <limits>
 #include <map>
 #include <mutex>
+#include <set>
 #include <sstream>
 #include <thread>
 
@@ -82,13 +83,16 @@ struct Progress {
   std::vector<double> best;
   std::chrono::steady_clock::time_point t0 = std::chrono::steady_clock::now();
 
-  void done(const opt::Evaluation& e, int number) {
-    ++computed;
-    ++done_in_batch;
-    wall_sum += e.wall_s;
-    // Designs stopped at the geometric gate reach the optimizer as failures; count them apart.
-    const bool gated = !e.ok() && e.error.rfind("infeasible", 0) == 0;
-    if (gated)
+  std::set<Vec> counted;  // designs whose outcome is in the counts and the best values
+
+  // Designs stopped at the geometric gate reach the optimizer as failures; count them apart.
+  static bool gated(const opt::Evaluation& e) {
+    return !e.ok() && e.error.rfind("infeasible", 0) == 0;
+  }
+
+  void count_outcome(const opt::Evaluation& e) {
+    if (!counted.insert(e.x).second) return;
+    if (gated(e))
       ++infeasible;
     else if (!e.ok())
       ++failed;
@@ -96,6 +100,21 @@ struct Progress {
       if (best.empty()) best.assign(e.out.f.size(), HUGE_VAL);
       for (std::size_t i = 0; i < e.out.f.size(); ++i) best[i] = std::min(best[i], e.out.f[i]);
     }
+  }
+
+  // A request answered from the database before the batch runs (a resumed study): it counts as
+  // done, and its outcome enters the counts and the best values, without a line of its own.
+  void restored(const opt::Evaluation& e) {
+    ++cached;
+    count_outcome(e);
+  }
+
+  void done(const opt::Evaluation& e, int number) {
+    ++computed;
+    ++done_in_batch;
+    wall_sum += e.wall_s;
+    const bool gated = Progress::gated(e);
+    count_outcome(e);
     const long finished = computed + cached;
     const double mean = wall_sum / static_cast<double>(computed);
     const double eta = static_cast<double>(std::max(0L, total - finished)) * mean / workers;
@@ -439,9 +458,19 @@ json run_study(const fs::path& study_file, const RunOptions& o) {
   opt::Study st(p, ev, db.get(), policy);
   auto batch = [&](const std::vector<Vec>& xs) {
     for (const auto& x : xs) numbering.number(x);
+    // Count what the database already answers before the batch runs, so that the progress
+    // lines of a resumed study show its whole state (done, infeasible, best), not this run's.
+    std::set<Vec> distinct;
+    long restored = 0;
+    for (const auto& x : xs)
+      if (distinct.insert(x).second)
+        if (const opt::Evaluation* e = st.stored(x)) {
+          prog.restored(*e);
+          ++restored;
+        }
     const long cached_before = st.cached();
     auto r = st.evaluate(xs);
-    prog.cached += st.cached() - cached_before;
+    prog.cached += st.cached() - cached_before - restored;
     return r;
   };
   auto record = st.generation_recorder();
@@ -456,6 +485,16 @@ json run_study(const fs::path& study_file, const RunOptions& o) {
         c.name, c.optimizer.algorithm, vars.size(), fmt::join(names, ", "),
         fmt::join(c.objectives, ", "), prog.total,
         fmt::format("{}{}", inner->workers(), c.optimizer.mpi ? " MPI" : ""), c.output.string());
+  if (o.resume && stored) {
+    const long n_stored = db->count_evaluations();
+    if (o.json)
+      err << json{{"event", "resumed"}, {"stored_evaluations", n_stored}}.dump() << std::endl;
+    else
+      err << fmt::format(
+          "resuming: {} evaluation(s) stored; they are served from the database as the run "
+          "reaches them\n",
+          n_stored);
+  }
 
   json summary{{"study", c.name},
                {"output", c.output.string()},

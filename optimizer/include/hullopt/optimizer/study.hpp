@@ -42,6 +42,12 @@ class Study {
   // replaying), checks that the replay matches it and throws std::runtime_error if not.
   GenerationFn generation_recorder();
 
+  // The stored result for x (from the database or computed earlier in this run), or null.
+  const Evaluation* stored(const Vec& x) const {
+    const auto it = cache_.find(x);
+    return it == cache_.end() ? nullptr : &it->second;
+  }
+
   long computed() const { return computed_; }  // evaluations run in this session
   long cached() const { return cached_; }      // requests served from the cache
   long failed() const { return failed_; }      // failed results handed to the algorithm
