@@ -163,9 +163,13 @@ HullGrid build_once(const nurbs::HullSurface& hull, const GridSettings& st, int 
   const double x_front = -st.upstream * L, x_back = L + st.downstream * L;
   const double xc = 0.5 * (x_front + x_back), a = 0.5 * (x_back - x_front), b = st.radius * L;
   std::vector<double> tau(static_cast<std::size_t>(ni), 0.0);
+  // From the surface grid as laid out (before the stern keel row is evened): d_min below sets
+  // every line's wall distances and blend, and must not follow a local change at the stern.
+  const std::vector<Point3>& laid_out = sg.scale_points.empty() ? sg.points : sg.scale_points;
   for (int i = 1; i < ni; ++i)
     tau[static_cast<std::size_t>(i)] =
-        tau[static_cast<std::size_t>(i - 1)] + (sg.at(i, 0) - sg.at(i - 1, 0)).norm();
+        tau[static_cast<std::size_t>(i - 1)] +
+        (laid_out[static_cast<std::size_t>(i)] - laid_out[static_cast<std::size_t>(i - 1)]).norm();
   for (auto& t : tau) t /= tau.back();
   const std::size_t nhalf = static_cast<std::size_t>(ni * nh);
   std::vector<Point3> far(nhalf);
@@ -184,7 +188,7 @@ HullGrid build_once(const nurbs::HullSurface& hull, const GridSettings& st, int 
     }
   }
   double d_min = std::numeric_limits<double>::infinity();
-  for (std::size_t n = 0; n < nhalf; ++n) d_min = std::min(d_min, (far[n] - sg.points[n]).norm());
+  for (std::size_t n = 0; n < nhalf; ++n) d_min = std::min(d_min, (far[n] - laid_out[n]).norm());
 
   const double y1 = first_cell_height(L, st.yplus, st.reynolds);
   double h_cap = std::numeric_limits<double>::infinity(), d_cap = 0.0;

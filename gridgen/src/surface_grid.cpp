@@ -584,6 +584,10 @@ constexpr int kUntangleSweeps = 60;
 constexpr int kRaySlideSweeps = 40;
 // Image Laplace sweeps of a transom stern's perspective cap (checked every 5).
 constexpr int kTransomImageSweeps = 40;
+// Girth rows of a stern cap ring that follow its keel point when the keel row is evened by arc
+// length. KCS medium with 2, 3, 4, 5, 6, 8 rows: 44, 22, 14, 0, 52, 70 non-positive cells
+// (docs/grid.md, "Stern keel row by arc length"): the one value that works here, not a rule.
+constexpr int kSternRingRows = 5;
 }  // namespace
 
 // The middle stations need not be filled yet (one-sided normals at the cap boundary stations).
@@ -638,7 +642,7 @@ CapTangle tangled_cap_quads(const SurfaceGrid& g, std::vector<char>* mark, int c
 SurfaceGrid make_surface_grid(const nurbs::HullSurface& hull, const HullProjector& projector,
                               int ni, int nh, std::optional<double> x_cluster, int cap_sweeps,
                               bool untangle_caps, const std::optional<CapLayout>& layout,
-                              CapRays cap_rays, bool perspective_caps) {
+                              CapRays cap_rays, bool perspective_caps, bool stern_keel_by_arc) {
   const double L = hull.lpp;
   const double tol = 1e-3 * L;  // chaining gap: trimmed multi-patch files leave small seams
   if (ni < 8 || nh < 4)
@@ -1493,6 +1497,89 @@ SurfaceGrid make_surface_grid(const nurbs::HullSurface& hull, const HullProjecto
         std::tie(g.points, g.normals, hits, front) = kept;
       }
     }
+  // Stern keel row evened by arc length (a central stern view whose waterline closes at the
+  // pole: KCS). Each keel point is lifted along its own ray from C, and where the profile runs
+  // back and forth in x over the skeg's foot they bunch (KCS coarse, rings i 51-56: x 7.052,
+  // 6.982, 6.925, 6.928, 6.973, 7.059 m) and the wall-normal lines from them converge (i
+  // expansion 21.5 at k 20). The keel points between a ring q0 and the pole ring are put at
+  // equal 3D arc length along the keel polyline (both ends kept), each on the profile across
+  // its chord; q0 is the outermost ring for which every chord has the profile across it. Each
+  // moved ring follows its keel point: the image fraction of its first kSternRingRows girth
+  // points moves by the keel's, by a share fading linearly up the girth, each lifted on its own
+  // image ray (the keel point alone sheared the keel quads: medium 38 -> 72 non-positive cells).
+  // Kept only without a reflex cap quad. The volume grid's global scales come from the points
+  // as laid out (SurfaceGrid::scale_points, and the middle stations' end spacing below), so the
+  // change stays local to the stern (before, it moved d_min by 2 mm and with it every line).
+  std::vector<std::pair<std::size_t, Point3>> keel_laid_out;  // the points it moved, as laid out
+  if (stern_keel_by_arc && !frontal_ok && perspective_caps && views[1].central &&
+      views[1].waterline.empty()) {
+    const std::vector<Point3> laid_out = g.points;
+    const auto state0 = std::tuple{g.points, g.normals, hits, front};
+    const Point2 p0 = image(views[1], stern.pole);
+    const Point2 b0 = stern.boundary[0] - p0;  // the keel's image ray
+    for (int q0 = na; q0 > 2; --q0) {
+      std::vector<Point3> row;  // ring q0 to the pole ring (q = 1)
+      for (int q = q0; q >= 1; --q) row.push_back(g.at(ni - 1 - q, 0));
+      std::vector<double> arc(row.size(), 0.0);
+      for (std::size_t m = 1; m < row.size(); ++m)
+        arc[m] = arc[m - 1] + (row[m] - row[m - 1]).norm();
+      if (!(arc.back() > tol)) continue;
+      std::vector<HullProjector::Hit> moved;
+      bool ok = true;
+      for (std::size_t m = 1; ok && m + 1 < row.size(); ++m) {
+        const double at = arc.back() * static_cast<double>(m) / static_cast<double>(row.size() - 1);
+        std::size_t sg = 1;
+        while (sg + 1 < row.size() && arc[sg] < at) ++sg;
+        const double len = arc[sg] - arc[sg - 1];
+        const Point3 q =
+            row[sg - 1] + (len > 0 ? (at - arc[sg - 1]) / len : 0.0) * (row[sg] - row[sg - 1]);
+        // On the profile across the chord through q (y = 0, t . p = t . q): the closest point
+        // would snap to the skeg foot's concave corner, which the chord bridges.
+        const Point3 t = (row[sg] - row[sg - 1]) / std::max(len, 1e-12 * L);
+        const int near = static_cast<int>(at - arc[sg - 1] < arc[sg] - at ? sg - 1 : sg);
+        auto hk = projector.lift_line(Point3::UnitY(), 0.0, t, t.dot(q), q,
+                                      &hits[static_cast<std::size_t>(ni - 1 - (q0 - near))]);
+        if (!hk || (hk->point - q).norm() > 0.5 * len) {
+          // No profile across the chord (the keel-plate gap of the flat keel): the closest
+          // point, as the x-sections' keel points.
+          hk = projector.project_constrained(q, true, false);
+          if ((hk->point - q).norm() > tol) hk.reset();
+        }
+        ok = hk.has_value();
+        if (!ok) break;
+        hk->point.y() = 0.0;
+        moved.push_back(*hk);
+      }
+      if (!ok) continue;  // a chord with no profile across it: a shorter row
+      for (std::size_t m = 0; m < moved.size(); ++m) {
+        const int i = ni - 1 - (q0 - 1 - static_cast<int>(m));
+        hits[static_cast<std::size_t>(i)] = moved[m];
+        set(i, 0, moved[m]);
+        front[static_cast<std::size_t>(i)] = image(views[1], moved[m].point);
+        const double ds = (front[static_cast<std::size_t>(i)] -
+                           image(views[1], laid_out[static_cast<std::size_t>(i)]))
+                              .dot(b0) /
+                          std::max(b0.squaredNorm(), 1e-30);
+        for (int h = 1; h <= kSternRingRows && h < nh - 1; ++h) {
+          const double share = 1.0 - static_cast<double>(h) / (kSternRingRows + 1);
+          const std::size_t n = static_cast<std::size_t>(i + ni * h);
+          put_central(i, h,
+                      front[n] + share * ds * (stern.boundary[static_cast<std::size_t>(h)] - p0),
+                      g.at(i, h).x());
+        }
+      }
+      if (tangled_cap_quads(g, nullptr, 2).reflex > 0) {
+        std::tie(g.points, g.normals, hits, front) = state0;
+        break;
+      }
+      for (int q = q0 - 1; q >= 2; --q)
+        for (int h = 0; h <= kSternRingRows && h < nh - 1; ++h) {
+          const std::size_t id = static_cast<std::size_t>(ni - 1 - q + ni * h);
+          keel_laid_out.emplace_back(id, laid_out[id]);
+        }
+      break;
+    }
+  }
   if (cap_rays == CapRays::Always || (cap_rays == CapRays::WhereFrontalFails && !frontal_ok))
     for (int c = 0; c < 2; ++c) {
       const int mask = c == 0 ? 1 : 2;
@@ -1511,10 +1598,15 @@ SurfaceGrid make_surface_grid(const nurbs::HullSurface& hull, const HullProjecto
   // 3D spacing of the cap's last two stations over the girth, so the i expansion ratio at the
   // cap boundary is as small on the short lines (the waterline at a blunt stem) as on the long
   // ones (keel, bulb); clustered at x_cluster.
+  // (From the stern cap as laid out, before its keel row was evened: that change stays local.)
+  std::vector<Point3> laid = g.points;
+  for (const auto& [id, p] : keel_laid_out) laid[id] = p;
   auto end_spacing = [&](int i_boundary, int i_inner) {
     double lo = std::numeric_limits<double>::infinity(), hi = 0.0;
     for (int h = 0; h < nh; ++h) {
-      const double d = (g.at(i_boundary, h) - g.at(i_inner, h)).norm();
+      const double d = (laid[static_cast<std::size_t>(i_boundary + ni * h)] -
+                        laid[static_cast<std::size_t>(i_inner + ni * h)])
+                           .norm();
       lo = std::min(lo, d), hi = std::max(hi, d);
     }
     return std::sqrt(lo * hi);
@@ -1576,6 +1668,10 @@ SurfaceGrid make_surface_grid(const nurbs::HullSurface& hull, const HullProjecto
       g.normals[static_cast<std::size_t>(i + ni * h)] =
           vote < 0 ? -gn[static_cast<std::size_t>(i + ni * h)]
                    : gn[static_cast<std::size_t>(i + ni * h)];
+  if (!keel_laid_out.empty()) {
+    g.scale_points = g.points;
+    for (const auto& [id, p] : keel_laid_out) g.scale_points[id] = p;
+  }
   return g;
 }
 

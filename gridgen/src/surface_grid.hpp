@@ -94,6 +94,10 @@ struct SurfaceGrid {
   int bow_cap = 0, stern_cap = 0;  ///< stations in the polar caps
   double x_bow_cap = 0.0, x_stern_cap = 0.0;
   CapLayout layout;  ///< the cap cells and lengths used
+  /// The points as laid out before the stern keel row was evened by arc length (empty where it
+  /// was not): the volume grid's global scales (d_min) come from these, so that a local change
+  /// of the stern's keel row does not move every line's wall distances (docs/grid.md).
+  std::vector<Point3> scale_points;
   [[nodiscard]] const Point3& at(int i, int h) const {
     return points[static_cast<std::size_t>(i + ni * h)];
   }
@@ -117,12 +121,15 @@ enum class CapRays {
 /// along i and lengths to use (zero entries: chosen from the hull). perspective_caps: a cap
 /// that the untangling leaves with reflex quads is laid out again in central views from inner
 /// points beyond its boundary and replaced by the best one without reflex quads (off only to
-/// test the frontal cap; docs/grid.md, "Perspective caps").
+/// test the frontal cap; docs/grid.md, "Perspective caps"). stern_keel_by_arc: a perspective
+/// stern cap whose waterline closes at the pole (KCS) gets its keel row evened by 3D arc length,
+/// the rings following their keel points (off only to test that it acts; docs/grid.md).
 SurfaceGrid make_surface_grid(const nurbs::HullSurface& hull, const HullProjector& projector,
                               int ni, int nh, std::optional<double> x_cluster, int cap_sweeps = 12,
                               bool untangle_caps = true,
                               const std::optional<CapLayout>& layout = std::nullopt,
-                              CapRays cap_rays = CapRays::Off, bool perspective_caps = true);
+                              CapRays cap_rays = CapRays::Off, bool perspective_caps = true,
+                              bool stern_keel_by_arc = true);
 
 struct CapTangle {
   int reflex = 0;  ///< cap quads with a straight or reflex corner in 3D

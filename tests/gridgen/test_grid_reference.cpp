@@ -525,3 +525,86 @@ TEST(SharedHullKvlcc2, SternTransomImageLaplaceClearsTheSlotPyramidsAtMedium) {
       t.reflex, t.poor, g.report.negative_cells, g.report.negative_pyramids,
       g.report.max_expansion_ratio, g.report.max_expansion_at.c_str());
 }
+
+// KCS's stern keel row (perspective stern cap, waterline closed at the pole). Lifted one by one
+// along their rays from the view point, the keel points ran back and forth in x over the skeg's
+// foot (coarse rings i 51-56: x 7.052, 6.982, 6.925, 6.928, 6.973, 7.059 m) and the wall lines
+// from them converged: i expansion 21.5 at i 52, k 20 (coarse), and at medium size 38
+// non-positive cells and 30 failing face pyramids in the stern cap (i 69-73, k 29-32). Evened by
+// 3D arc length along the profile, the rings following their keel points and the grid's global
+// scales taken from the cap as laid out (docs/grid.md, "Stern keel row by arc length"), the
+// stern's largest i ratio is 5.25 at coarse and neither grid has a failing cell. Asserted
+// against the keel row as laid out (make_surface_grid with the evening off), which repeats the
+// bunching.
+static double stern_i_expansion(const grid::StructuredGrid& g, int i0) {
+  double worst = 1.0;
+  for (int k = 0; k < g.nk; ++k)
+    for (int j = 0; j < g.nj; ++j)
+      for (int i = i0; i + 2 < g.ni; ++i) {
+        const double a = (g.point(i + 1, j, k) - g.point(i, j, k)).norm();
+        const double b = (g.point(i + 2, j, k) - g.point(i + 1, j, k)).norm();
+        if (a > 0.0 && b > 0.0) worst = std::max(worst, std::max(a / b, b / a));
+      }
+  return worst;
+}
+
+static void check_kcs_stern_keel_row(grid::GridLevel level) {
+  const auto path = std::filesystem::path(HULLOPT_SHARED_DIR) / "reference/hulls/kcs/ship_kcs.igs";
+  if (!std::filesystem::exists(path))
+    GTEST_SKIP() << path << " not found: the shared reference hulls are not checked out";
+  const auto hull = ship_frame_hull(path, 0.3418);
+  const auto counts = grid::cell_counts(level);
+  const int ni = counts.i + 1, nh = counts.j / 2 + 1;
+  const grid::detail::HullProjector projector(hull);
+  const auto laid =
+      grid::detail::make_surface_grid(hull, projector, ni, nh, std::nullopt, 12, true, std::nullopt,
+                                      grid::detail::CapRays::Off, true, false);
+  const auto sg = grid::detail::make_surface_grid(hull, projector, ni, nh, std::nullopt);
+  ASSERT_FALSE(sg.scale_points.empty()) << "the stern keel row was not evened";
+  EXPECT_TRUE(laid.scale_points.empty());
+  // Largest ratio of neighbouring keel edges along the evened row (the last ring before the
+  // first moved keel point to the pole ring).
+  int start = ni - 2;
+  for (int i = ni - 2; i > ni - 1 - sg.stern_cap; --i)
+    if (!(sg.at(i, 0) == laid.at(i, 0))) start = i - 1;
+  ASSERT_LT(start, ni - 3) << "no stern keel point moved";
+  auto keel_ratio = [&](const grid::detail::SurfaceGrid& s) {
+    double worst = 1.0;
+    for (int i = start; i + 2 <= ni - 2; ++i) {
+      const double a = (s.at(i + 1, 0) - s.at(i, 0)).norm();
+      const double b = (s.at(i + 2, 0) - s.at(i + 1, 0)).norm();
+      worst = std::max(worst, std::max(a / b, b / a));
+    }
+    return worst;
+  };
+  const double r_laid = keel_ratio(laid), r_even = keel_ratio(sg);
+  EXPECT_LT(r_even, 1.5);
+  EXPECT_LT(r_even, r_laid);
+  // Only the stern cap's points moved; the scales the volume grid takes are the laid-out ones.
+  for (int i = 0; i < ni - 1 - sg.stern_cap; ++i)
+    for (int h = 0; h < nh; ++h) ASSERT_EQ(sg.at(i, h), laid.at(i, h)) << "i " << i << " h " << h;
+  for (std::size_t n = 0; n < sg.points.size(); ++n)
+    ASSERT_EQ(sg.scale_points[n], laid.points[n]) << "point " << n;
+  grid::GridSettings st;
+  st.cells = counts;
+  const auto g = grid::build_hull_grid_unchecked(hull, st);
+  const double stern = stern_i_expansion(g.grid, g.grid.ni - 2 - sg.stern_cap);
+  EXPECT_EQ(g.report.negative_cells, 0u)
+      << (g.report.failures.empty() ? "" : g.report.failures.front());
+  EXPECT_EQ(g.report.negative_pyramids, 0u);
+  if (level == grid::GridLevel::Coarse) EXPECT_LT(stern, 6.0);
+  std::printf(
+      "KCS: stern keel row i %d-%d, edge ratio %.2f as laid out, %.2f evened; stern cap i "
+      "expansion %.2f; "
+      "%zu non-positive cells, %zu failing face pyramids, max expansion %.2f (%s)\n",
+      start, ni - 2, r_laid, r_even, stern, g.report.negative_cells, g.report.negative_pyramids,
+      g.report.max_expansion_ratio, g.report.max_expansion_at.c_str());
+}
+
+TEST(SharedHullKcs, SternKeelRowByArcLengthLowersTheSternExpansionAtCoarse) {
+  check_kcs_stern_keel_row(grid::GridLevel::Coarse);
+}
+
+TEST(SharedHullKcs, SternKeelRowByArcLengthLeavesNoFailingCellAtMedium) {
+  check_kcs_stern_keel_row(grid::GridLevel::Medium);
+}
