@@ -60,10 +60,6 @@ constexpr int kPolarRings = 3;
 constexpr int kCapSweeps = 12;        // frontal smoothing sweeps of the polar caps
 constexpr int kOuterSweeps = 200;     // Laplace sweeps evening out the outer points
 constexpr double kOuterReach = 0.15;  // marching distance (Lpp) that aims the outer points
-// Share of the arc-length weights in the retry's normal smoothing along i (the rest index-space
-// weights). KVLCC2 medium passes at 0.7 and 0.9, but keeps 4 / 2 failing face pyramids (i 71,
-// k 30, over the skeg slot) at 0.8 / 1.0 (docs/grid.md).
-constexpr double kArcWeightShare = 0.9;
 // Near the waterplane: share of a row's depth gap to the row above (at the wall) that a rising
 // marched line keeps under a line whose rise was cut (see pass 1 in build_once). At 0.1 it never
 // acts on the parents or KVLCC2 coarse (their closest rows keep 0.148 of their gap); 0.25 would
@@ -155,8 +151,7 @@ detail::SurfaceGrid surface_grid(const nurbs::HullSurface& hull,
                                    cap_sweeps, true, st.cap_layout);
 }
 
-HullGrid build_once(const nurbs::HullSurface& hull, const GridSettings& st, int cap_sweeps,
-                    bool arc_weights = false) {
+HullGrid build_once(const nurbs::HullSurface& hull, const GridSettings& st, int cap_sweeps) {
   check_input(hull, st);
   const double L = hull.lpp;
   const int ni = st.cells.i + 1, nh = st.cells.j / 2 + 1, nj = st.cells.j + 1, nk = st.cells.k + 1;
@@ -253,23 +248,6 @@ HullGrid build_once(const nurbs::HullSurface& hull, const GridSettings& st, int 
   // polar: only the rings next to the poles, along the girth (their girth spacing is far below
   // the median, so the fan of normals off a sharp stern or stem edge needs more sweeps per
   // distance there; without them the j expansion ratio at the stern pole of the U parent is 4.3).
-  // arc_weights: the i neighbours weighted by the wall spacing on the other side (2 h_r / (h_l +
-  // h_r) for i - 1, kArcWeightShare of it, the rest 1), so the smoothed normal leans to the
-  // arc-length interpolant of its neighbours instead of their index-space mean: the fan of
-  // normals at a concave corner of the profile then turns by an angle per line that grows with
-  // the line's spacing, and closely spaced lines no longer converge faster than wide ones
-  // (build_hull_grid_unchecked).
-  std::vector<double> w_prev(nhalf, 1.0), w_next(nhalf, 1.0);
-  if (arc_weights)
-    for (int i = 1; i + 1 < ni; ++i)
-      for (int h = 0; h < nh; ++h) {
-        const double hl = (sg.at(i, h) - sg.at(i - 1, h)).norm();
-        const double hr = (sg.at(i + 1, h) - sg.at(i, h)).norm();
-        if (!(hl + hr > 0.0)) continue;
-        const double share = kArcWeightShare;
-        w_prev[static_cast<std::size_t>(i + ni * h)] = 1.0 - share + share * 2.0 * hr / (hl + hr);
-        w_next[static_cast<std::size_t>(i + ni * h)] = 1.0 - share + share * 2.0 * hl / (hl + hr);
-      }
   auto smooth_normals = [&](std::vector<Point3>& F, int iterations, bool polar) {
     for (int it = 0; it < iterations; ++it) {
       for (int i = 0; i < ni; ++i)
@@ -280,8 +258,8 @@ HullGrid build_once(const nurbs::HullSurface& hull, const GridSettings& st, int 
             continue;
           }
           Point3 s = F[n];
-          if (i > 0 && !polar) s += w_prev[n] * F[n - 1];
-          if (i < ni - 1 && !polar) s += w_next[n] * F[n + 1];
+          if (i > 0 && !polar) s += F[n - 1];
+          if (i < ni - 1 && !polar) s += F[n + 1];
           if (h > 0) s += F[n - static_cast<std::size_t>(ni)];
           if (h < nh - 1) s += F[n + static_cast<std::size_t>(ni)];
           if (h == 0) {
@@ -674,19 +652,7 @@ HullGrid build_once(const nurbs::HullSurface& hull, const GridSettings& st, int 
 }  // namespace
 
 HullGrid build_hull_grid_unchecked(const nurbs::HullSurface& hull, const GridSettings& st) {
-  HullGrid out = build_once(hull, st, kCapSweeps);
-  // A grid over the expansion limit (never one that passes: the generated parents, KVLCC2
-  // coarse) is built again with arc-length weights in the normal smoothing along i (KVLCC2
-  // medium: at its sternpost under the counter the index-space fan made the lines i 74-75,
-  // 0.0195 m apart at the wall, converge to 0.0053 m at k 30 next to 0.028 m, ratio 5.35; docs/
-  // grid.md); kept only with a smaller max ratio and no more failing cells, pyramids or faces.
-  if (out.report.max_expansion_ratio <= st.limits.max_expansion_ratio) return out;
-  HullGrid alt = build_once(hull, st, kCapSweeps, true);
-  const QualityReport &a = alt.report, &o = out.report;
-  if (a.negative_cells <= o.negative_cells && a.negative_pyramids <= o.negative_pyramids &&
-      a.folded_faces <= o.folded_faces && a.max_expansion_ratio < o.max_expansion_ratio)
-    return alt;
-  return out;
+  return build_once(hull, st, kCapSweeps);
 }
 
 CapLayout cap_layout(const nurbs::HullSurface& hull, const GridSettings& st) {

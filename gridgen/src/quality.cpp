@@ -311,6 +311,7 @@ QualityReport assess_quality(const StructuredGrid& g, const QualityLimits& limit
         {"IMin", "IMax"}, {"JMin", "JMax"}, {"KMin", "KMax"}};
     double sum_no = 0.0;
     std::size_t n_no = 0, reported_pyr = 0;
+    std::vector<std::string> warped_failures;
     r.min_pyramid_ratio = std::numeric_limits<double>::infinity();
     const double to_deg = 180.0 / std::numbers::pi;
     for (int d = 0; d < 3; ++d) {
@@ -322,7 +323,29 @@ QualityReport assess_quality(const StructuredGrid& g, const QualityLimits& limit
             if (!f.real) continue;
             f.area *= hand;  // now toward increasing index d, geometrically
             r.min_face_flatness = std::min(r.min_face_flatness, f.flatness);
-            r.max_face_warp_deg = std::max(r.max_face_warp_deg, f.warp_deg);
+            if (f.warp_deg > r.max_face_warp_deg || f.warp_deg >= limits.max_face_warp_deg) {
+              // The cell on the face's upper side, or the lower one at the grid's last face.
+              const int n_here = d == 0   ? i
+                                 : d == 1 ? j
+                                          : k,
+                        n_max = d == 0   ? ci
+                                : d == 1 ? cj
+                                         : ck;
+              const bool last = n_here == n_max;
+              const std::string at =
+                  where(g, i - (last && d == 0), j - (last && d == 1), k - (last && d == 2)) +
+                  " face " + side_name[d][last ? 1 : 0];
+              if (f.warp_deg > r.max_face_warp_deg) {
+                r.max_face_warp_deg = f.warp_deg;
+                r.max_face_warp_at = at;
+              }
+              if (f.warp_deg >= limits.max_face_warp_deg && r.warped_faces++ < 5) {
+                char buf[96];
+                std::snprintf(buf, sizeof buf, ": folded over itself (warp %.1f deg, limit %.0f)",
+                              f.warp_deg, limits.max_face_warp_deg);
+                warped_failures.push_back(at + buf);
+              }
+            }
             const int m = d == 0 ? i : d == 1 ? j : k, mmax = d == 0 ? ci : d == 1 ? cj : ck;
             const int li = i - (d == 0), lj = j - (d == 1), lk = k - (d == 2);
             bool bad = false;
@@ -374,6 +397,7 @@ QualityReport assess_quality(const StructuredGrid& g, const QualityLimits& limit
     }
     if (limits.face_pyramids_in_gate)
       r.failures.insert(r.failures.end(), r.fv_failures.begin(), r.fv_failures.end());
+    r.failures.insert(r.failures.end(), warped_failures.begin(), warped_failures.end());
     if (!std::isfinite(r.min_pyramid_ratio)) r.min_pyramid_ratio = 0.0;
     r.mean_non_orthogonality_deg =
         n_no ? std::acos(std::clamp(sum_no / static_cast<double>(n_no), -1.0, 1.0)) * to_deg : 0.0;
@@ -455,7 +479,7 @@ QualityReport assess_quality(const StructuredGrid& g, const QualityLimits& limit
     r.failures.emplace_back(buf + r.max_expansion_at);
   }
   r.fv_passed = r.negative_pyramids == 0;
-  r.passed = r.negative_cells == 0 && r.folded_faces == 0 &&
+  r.passed = r.negative_cells == 0 && r.folded_faces == 0 && r.warped_faces == 0 &&
              (r.fv_passed || !limits.face_pyramids_in_gate) &&
              r.max_wall_angle_deg <= limits.max_wall_angle_deg &&
              r.max_expansion_ratio <= limits.max_expansion_ratio;
@@ -467,7 +491,8 @@ void require_passed(const QualityReport& r) {
   std::string msg = "grid fails the quality gate (" + std::to_string(r.negative_cells) +
                     " non-positive cells, " + std::to_string(r.folded_faces) +
                     " folded wall faces, " + std::to_string(r.negative_pyramids) +
-                    " faces with a non-positive pyramid)";
+                    " faces with a non-positive pyramid, " + std::to_string(r.warped_faces) +
+                    " faces folded over themselves)";
   for (const auto& f : r.failures) msg += "\n  " + f;
   throw GridError(msg);
 }
@@ -496,6 +521,8 @@ nlohmann::json to_json(const QualityReport& r) {
           {"severe_non_orthogonal_faces", r.severe_non_orthogonal_faces},
           {"min_face_flatness", r.min_face_flatness},
           {"max_face_warp_deg", r.max_face_warp_deg},
+          {"max_face_warp_at", r.max_face_warp_at},
+          {"warped_faces", r.warped_faces},
           {"fv_passed", r.fv_passed},
           {"fv_failures", r.fv_failures},
           {"passed", r.passed},

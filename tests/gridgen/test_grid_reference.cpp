@@ -526,35 +526,6 @@ TEST(SharedHullKvlcc2, SternTransomImageLaplaceClearsTheSlotPyramidsAtMedium) {
       g.report.max_expansion_ratio, g.report.max_expansion_at.c_str());
 }
 
-// KVLCC2 medium's last gate failure: at the keel column over the skeg the profile has a concave
-// corner (the sternpost, normal +x, at i 72-75 under the counter, normal mostly -z, from i 76),
-// and the index-space smoothing of the marching normals fanned them by a similar angle per line
-// on both sides, so the closely spaced lines under the corner (i 74-75: 0.0195 m at the wall)
-// converged to 0.0053 m at k 30 next to 0.028 m for i 75-76 (i expansion 5.35 > 4). Built again
-// with arc-length weights along i in the normal smoothing (only a grid over the expansion limit
-// is), the whole gate passes: no non-positive cell, no failing face pyramid, max expansion <= 4.
-TEST(SharedHullKvlcc2, MediumGridPassesTheGateWithArcLengthWeightedNormals) {
-  const auto path =
-      std::filesystem::path(HULLOPT_SHARED_DIR) / "reference/hulls/kvlcc2/ship_kvlcc2.igs";
-  if (!std::filesystem::exists(path))
-    GTEST_SKIP() << path << " not found: the shared reference hulls are not checked out";
-  const auto hull = ship_frame_hull(path, 0.3586);
-  grid::GridSettings st;
-  st.cells = grid::cell_counts(grid::GridLevel::Medium);
-  const auto g = grid::build_hull_grid_unchecked(hull, st);
-  EXPECT_EQ(g.report.negative_cells, 0u);
-  EXPECT_EQ(g.report.negative_pyramids, 0u);
-  EXPECT_EQ(g.report.folded_faces, 0u);
-  EXPECT_LE(g.report.max_expansion_ratio, st.limits.max_expansion_ratio)
-      << g.report.max_expansion_at;
-  EXPECT_TRUE(g.report.passed) << (g.report.failures.empty() ? "" : g.report.failures.front());
-  std::printf(
-      "KVLCC2 medium: %zu non-positive cells, %zu failing pyramids, min Jacobian %.4f, "
-      "max expansion %.3f (%s), max wall angle %.2f deg\n",
-      g.report.negative_cells, g.report.negative_pyramids, g.report.min_jacobian,
-      g.report.max_expansion_ratio, g.report.max_expansion_at.c_str(), g.report.max_wall_angle_deg);
-}
-
 // KCS's stern keel row (perspective stern cap, waterline closed at the pole). Lifted one by one
 // along their rays from the view point, the keel points ran back and forth in x over the skeg's
 // foot (coarse rings i 51-56: x 7.052, 6.982, 6.925, 6.928, 6.973, 7.059 m) and the wall lines

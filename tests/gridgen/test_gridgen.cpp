@@ -718,3 +718,29 @@ TEST(Writers, VtsHasTheExtentAndEveryPoint) {
   EXPECT_EQ(count, 27);
   std::filesystem::remove(file);
 }
+
+TEST(FiniteVolume, AFaceFoldedOverItselfFailsTheGateAndIsNamed) {
+  // The centre point of a 2 x 2 x 2 unit box pushed in y past the box's far side: faces through
+  // it turn fan triangles over (faces folded over themselves, as in KVLCC2 medium's stern cap,
+  // where the solver diverged).
+  auto g = box(3);
+  const auto before = grid::assess_quality(g);
+  EXPECT_EQ(before.warped_faces, 0u);
+  EXPECT_NEAR(before.max_face_warp_deg, 0.0, 1e-9);
+  g.point(1, 1, 1).y() = 1.2;  // from 0.5 past the grid's far side at y = 1
+  const auto r = grid::assess_quality(g);
+  EXPECT_GE(r.max_face_warp_deg, 90.0);
+  EXPECT_GT(r.warped_faces, 0u);
+  EXPECT_FALSE(r.passed);
+  bool named = false;
+  for (const auto& f : r.failures) named |= f.find("folded over itself") != std::string::npos;
+  EXPECT_TRUE(named);
+  EXPECT_NE(r.max_face_warp_at.find("cell (i "), std::string::npos);
+  const auto j = grid::to_json(r);
+  EXPECT_EQ(j.at("warped_faces").get<std::size_t>(), r.warped_faces);
+  // A twisted but not folded face (the V parent's thin twisted wall cell, warp well under 90
+  // degrees) is not counted.
+  const auto t = grid::assess_quality(twisted_wall_cell(1.0));
+  EXPECT_LT(t.max_face_warp_deg, 90.0);
+  EXPECT_EQ(t.warped_faces, 0u);
+}

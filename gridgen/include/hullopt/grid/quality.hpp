@@ -21,6 +21,11 @@ struct QualityLimits {
   /// Finite-volume limit: the angle between an internal face's area vector and the line joining
   /// the two cell centres must stay below this (90: the centres on the wrong sides of the face).
   double max_non_orthogonality_deg = 90.0;
+  /// A face is folded when one of its fan triangles (about the point average, as checkMesh
+  /// builds the face) faces this far or further from the face's area vector: at 90 the face
+  /// turns back over itself. Part of `passed` always (hullopt's own solver diverged in such a
+  /// region of a grid that passed the rest of the gate: KVLCC2 medium, docs/grid.md).
+  double max_face_warp_deg = 90.0;
   /// Whether the finite-volume check (face pyramids, non-orthogonality) is part of `passed`.
   /// On by default: the generated coarse and medium grids pass it (the generator thickens the
   /// first layers where a twisted wall quad would fail it, docs/grid.md); `hullopt grid
@@ -62,6 +67,8 @@ struct QualityReport {
   std::size_t severe_non_orthogonal_faces = 0;  ///< internal faces above 70 deg (checkMesh's "*")
   double min_face_flatness = 1.0;  ///< |area vector| / sum of fan-triangle areas (checkMesh)
   double max_face_warp_deg = 0.0;  ///< max angle between a fan triangle's normal and its face's
+  std::string max_face_warp_at;    ///< where the most warped face is
+  std::size_t warped_faces = 0;    ///< faces folded over themselves (warp at or above the limit)
   bool fv_passed = false;          ///< no non-positive pyramid, non-orthogonality below its limit
   std::vector<std::string> fv_failures;  ///< where the finite-volume check fails (first few)
   bool passed = false;
