@@ -323,18 +323,13 @@ QualityReport assess_quality(const StructuredGrid& g, const QualityLimits& limit
             if (!f.real) continue;
             f.area *= hand;  // now toward increasing index d, geometrically
             r.min_face_flatness = std::min(r.min_face_flatness, f.flatness);
+            const int m = d == 0 ? i : d == 1 ? j : k, mmax = d == 0 ? ci : d == 1 ? cj : ck;
+            const int li = i - (d == 0), lj = j - (d == 1), lk = k - (d == 2);
             if (f.warp_deg > r.max_face_warp_deg || f.warp_deg >= limits.max_face_warp_deg) {
-              // The cell on the face's upper side, or the lower one at the grid's last face.
-              const int n_here = d == 0   ? i
-                                 : d == 1 ? j
-                                          : k,
-                        n_max = d == 0   ? ci
-                                : d == 1 ? cj
-                                         : ck;
-              const bool last = n_here == n_max;
-              const std::string at =
-                  where(g, i - (last && d == 0), j - (last && d == 1), k - (last && d == 2)) +
-                  " face " + side_name[d][last ? 1 : 0];
+              // Named by the cell on its upper side, or the lower one at the grid's last face.
+              const bool last = m == mmax;
+              const std::string at = (last ? where(g, li, lj, lk) : where(g, i, j, k)) + " face " +
+                                     side_name[d][last ? 1 : 0];
               if (f.warp_deg > r.max_face_warp_deg) {
                 r.max_face_warp_deg = f.warp_deg;
                 r.max_face_warp_at = at;
@@ -346,8 +341,6 @@ QualityReport assess_quality(const StructuredGrid& g, const QualityLimits& limit
                 warped_failures.push_back(at + buf);
               }
             }
-            const int m = d == 0 ? i : d == 1 ? j : k, mmax = d == 0 ? ci : d == 1 ? cj : ck;
-            const int li = i - (d == 0), lj = j - (d == 1), lk = k - (d == 2);
             bool bad = false;
             double worst = std::numeric_limits<double>::infinity();
             int worst_side = 0;

@@ -113,7 +113,7 @@ struct Progress {
     ++computed;
     ++done_in_batch;
     wall_sum += e.wall_s;
-    const bool gated = Progress::gated(e);
+    const bool stopped_at_gate = gated(e);
     count_outcome(e);
     const long finished = computed + cached;
     const double mean = wall_sum / static_cast<double>(computed);
@@ -146,9 +146,9 @@ struct Progress {
         "gen {}/{} | done {}/{} running {} infeasible {} failed {} | design {:04d} {} {:.1f} s | "
         "{:.1f} s/eval, ETA {} | best{}\n",
         generation + 1, generations, finished, total, running, infeasible, failed, number,
-        gated    ? "infeasible"
-        : e.ok() ? (opt::violation(e.out) > 0 ? "infeasible" : "ok")
-                 : "FAILED",
+        stopped_at_gate ? "infeasible"
+        : e.ok()        ? (opt::violation(e.out) > 0 ? "infeasible" : "ok")
+                        : "FAILED",
         e.wall_s, mean, duration_text(eta), b.empty() ? " -" : b);
     if (!e.ok()) *os << "    " << e.error << "\n";
     os->flush();
