@@ -593,14 +593,18 @@ HullGrid build_once(const nurbs::HullSurface& hull, const GridSettings& st, int 
   HullGrid out;
   out.grid = assemble(X);
   out.report = assess_quality(out.grid, st.limits);
-  // Failing cells off the wall (marched lines that nearly follow each other, e.g. behind a
-  // propeller aperture): untangled locally; kept only when fewer cells fail.
-  if (out.report.negative_cells > 0 || out.report.negative_pyramids > 0) {
+  // Failing cells and faces folded over themselves off the wall (marched lines that nearly
+  // follow each other, e.g. behind a propeller aperture): untangled locally; kept only when
+  // fewer things fail in all and no more cells or pyramids do.
+  auto failing = [](const QualityReport& r) {
+    return r.negative_cells + r.negative_pyramids + r.warped_faces;
+  };
+  if (failing(out.report) > 0) {
     StructuredGrid g = out.grid;
     detail::untangle_off_wall(g, nh, st.limits);
     QualityReport r = assess_quality(g, st.limits);
-    if (r.negative_cells + r.negative_pyramids <
-        out.report.negative_cells + out.report.negative_pyramids) {
+    if (failing(r) < failing(out.report) && r.negative_cells <= out.report.negative_cells &&
+        r.negative_pyramids <= out.report.negative_pyramids) {
       out.grid = std::move(g);
       out.report = r;
     }

@@ -2,6 +2,8 @@
 // left-handed; every signed measure here is taken relative to the grid's own handedness.
 #include "hullopt/grid/quality.hpp"
 
+#include "face_geometry.hpp"
+
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
@@ -69,17 +71,10 @@ std::string where(const StructuredGrid& g, int i, int j, int k) {
 
 }  // namespace
 
-namespace {
-
 // ---- Finite-volume (polyhedral) geometry as OpenFOAM computes it -------------------------------
 
-struct FaceGeo {
-  V3 centre = V3::Zero(), area = V3::Zero();  // area: toward increasing index (right-handed)
-  double flatness = 1.0, warp_deg = 0.0;
-  bool real = false;  // false: collapsed at a polar line (fewer than 3 distinct points)
-};
+namespace detail {
 
-// Points closer than this coincide (the polar lines), as in the OpenFOAM export.
 double merge_tolerance(const StructuredGrid& g) {
   V3 lo = g.points.front(), hi = g.points.front();
   for (const auto& p : g.points) {
@@ -88,6 +83,8 @@ double merge_tolerance(const StructuredGrid& g) {
   }
   return 1e-9 * std::max((hi - lo).norm(), 1e-300);
 }
+
+namespace {
 
 // Face centre and area vector from the triangle fan about the point average (OpenFOAM's
 // face centre: area-weighted triangle centroids); flatness = |area| / sum of triangle areas.
@@ -128,11 +125,13 @@ FaceGeo face_geo(const std::array<V3, 4>& c, double tol) {
     const double cs =
         std::clamp(tri[static_cast<std::size_t>(a)].dot(sum_n) / (tn * sn), -1.0, 1.0);
     f.warp_deg = std::max(f.warp_deg, std::acos(cs) * 180.0 / std::numbers::pi);
+    f.warp_cos = std::min(f.warp_cos, cs);
   }
   return f;
 }
 
-// Face of direction d (0: i, 1: j, 2: k) at point (i, j, k); area toward increasing index d.
+}  // namespace
+
 FaceGeo index_face(const StructuredGrid& g, int d, int i, int j, int k, double tol) {
   auto P = [&](int a, int b, int c) { return g.point(i + a, j + b, k + c); };
   switch (d) {
@@ -144,6 +143,42 @@ FaceGeo index_face(const StructuredGrid& g, int d, int i, int j, int k, double t
       return face_geo({P(0, 0, 0), P(1, 0, 0), P(1, 1, 0), P(0, 1, 0)}, tol);
   }
 }
+
+std::size_t folded_face_cells(const StructuredGrid& g, double max_warp_deg,
+                              std::vector<char>& cells) {
+  const double tol = merge_tolerance(g);
+  const int ci = g.ni - 1, cj = g.nj - 1, ck = g.nk - 1;
+  cells.assign(g.cell_count(), 0);
+  auto mark = [&](int i, int j, int k) {
+    cells[static_cast<std::size_t>(i) +
+          static_cast<std::size_t>(ci) *
+              (static_cast<std::size_t>(j) +
+               static_cast<std::size_t>(cj) * static_cast<std::size_t>(k))] = 1;
+  };
+  std::size_t n = 0;
+  for (int d = 0; d < 3; ++d) {
+    const int n0 = d == 0 ? g.ni : ci, n1 = d == 1 ? g.nj : cj, n2 = d == 2 ? g.nk : ck;
+    for (int k = 0; k < n2; ++k)
+      for (int j = 0; j < n1; ++j)
+        for (int i = 0; i < n0; ++i) {
+          const FaceGeo f = index_face(g, d, i, j, k, tol);
+          if (!f.real || f.warp_deg < max_warp_deg) continue;
+          ++n;
+          const int m = d == 0 ? i : d == 1 ? j : k, mmax = d == 0 ? ci : d == 1 ? cj : ck;
+          if (m > 0) mark(i - (d == 0), j - (d == 1), k - (d == 2));
+          if (m < mmax) mark(i, j, k);
+        }
+  }
+  return n;
+}
+
+}  // namespace detail
+
+namespace {
+
+using detail::FaceGeo;
+using detail::index_face;
+using detail::merge_tolerance;
 
 struct CellGeo {
   V3 centre = V3::Zero();

@@ -1,7 +1,9 @@
 // Off-wall untangling of a volume grid whose marched lines nearly follow each other
 // (docs/grid.md, "Volume grid"): points above the first layer moved to raise the corner Jacobians
-// of the failing cells.
+// of the failing cells and to unfold faces folded over themselves.
 #include "volume_repair.hpp"
+
+#include "face_geometry.hpp"
 
 #include <Eigen/Geometry>
 #include <algorithm>
@@ -19,6 +21,9 @@ constexpr int kUntangleRounds = 4;           // rounds, the moved region one rin
 constexpr int kUntanglePasses = 12;          // Gauss-Seidel passes over the region per round
 constexpr double kUntangleTarget = 0.3;      // a point whose cells' min Jacobian reaches this stays
 constexpr double kUntangleExpansion = 0.75;  // moves keep expansion ratios below this x the limit
+// A point whose faces' smallest fan-triangle cos reaches this (60 deg warp) stays; the gate
+// fails a face at cos <= 0 (folded over itself).
+constexpr double kUnfoldTarget = 0.5;
 
 // Corner measures of cell (i, j, k), relative to the grid's handedness, accumulated into q (the
 // smallest scaled corner Jacobian, as the gate measures it: degenerate polar corners skipped)
@@ -42,35 +47,48 @@ void corner_measures(const StructuredGrid& g, int i, int j, int k, int hand, dou
 
 }  // namespace
 
-// Off-wall untangling of a grid that fails the cell or face-pyramid check: where marched lines
-// nearly follow each other (behind a propeller aperture the keel lines of the bulb end and of
+// Off-wall untangling of a grid that fails the cell or face-pyramid check or has faces folded
+// over themselves (the cells on both sides of such a face join the failing ones): where marched
+// lines nearly follow each other (behind a propeller aperture the keel lines of the bulb end and of
 // the notch above it head along the keel edge between them once the blend turns them towards
 // the outer boundary), the points of the failing cells above the first layer (k >= 2, off the
 // poles and the outer boundary) and a few rings around them are moved one at a time to raise
-// the smallest corner Jacobian of their cells (compass search, step a quarter of the shortest
-// edge, halved when no move helps), keel points in y = 0, waterline points in z = 0, port the
-// mirror of starboard. Wall and first-layer points never move (first-cell height and wall
+// the worst of the smallest corner Jacobian of their cells and the flatness of their faces
+// (smallest cos between a fan triangle and the face's area vector), each relative to its target,
+// never lowering the corner Jacobian (compass search, step a quarter of the shortest edge,
+// halved when no move helps), keel points in y = 0, waterline points in z = 0, port the mirror
+// of starboard. Wall and first-layer points never move (first-cell height and wall
 // angle unchanged); a grid without failing cells is never touched, nor are the columns over a
 // failing wall-layer cell (a surface grid defect no move above the first layer can cure).
-// Returns the failing cells.
+// A round's result is kept only when fewer cells plus folded faces fail and no more cells do.
+// Returns the failing cells plus folded faces.
 int untangle_off_wall(StructuredGrid& g, int nh, const QualityLimits& limits) {
   const int ni = g.ni, nj = g.nj, nk = g.nk;
   const int hand = handedness(g);
   const double tiny = 1e-12 * std::max(1.0, g.lpp);
+  const double tol = merge_tolerance(g);
+  // Failing cells (cell test and, when gated, face pyramids) in bad, the cells next to a face
+  // folded over itself in folded; the count is that of failing cells plus folded faces.
+  struct Count {
+    int cells = 0, faces = 0;
+    [[nodiscard]] int total() const { return cells + faces; }
+  };
+  std::vector<char> folded;
   auto failing = [&](std::vector<char>& bad) {
     const std::vector<char> pos = positive_cells(g, limits.min_jacobian);
     std::vector<char> pyr;
     if (limits.face_pyramids_in_gate) pyr = pyramid_valid_cells(g);
     bad.assign(pos.size(), 0);
-    int count = 0;
+    Count count;
     for (std::size_t c = 0; c < pos.size(); ++c)
-      if (!pos[c] || (!pyr.empty() && !pyr[c])) bad[c] = 1, ++count;
+      if (!pos[c] || (!pyr.empty() && !pyr[c])) bad[c] = 1, ++count.cells;
+    count.faces = static_cast<int>(folded_face_cells(g, limits.max_face_warp_deg, folded));
     return count;
   };
   auto pid = [&](int i, int j, int k) { return static_cast<std::size_t>(i + ni * (j + nj * k)); };
   std::vector<char> bad;
-  int best = failing(bad);
-  if (best == 0) return 0;
+  Count best = failing(bad);
+  if (best.total() == 0) return 0;
   // A failing wall-layer cell sits on an inverted or degenerate wall quad (the surface grid):
   // nothing above the first layer can make it valid, and the column above it fails with it.
   // Those columns (and their neighbours) are left out, but failing cells elsewhere are still
@@ -90,11 +108,6 @@ int untangle_off_wall(StructuredGrid& g, int nh, const QualityLimits& limits) {
   auto live = [&](std::size_t c) {
     return !any_dead || !dead[c % static_cast<std::size_t>((ni - 1) * (nj - 1))];
   };
-  {
-    bool work = false;
-    for (std::size_t c = 0; c < bad.size() && !work; ++c) work = bad[c] && live(c);
-    if (!work) return best;
-  }
   StructuredGrid best_grid = g;
   std::vector<char> region(g.points.size(), 0);
   // Starboard points only (j >= nh - 1); the port mirror follows.
@@ -103,117 +116,171 @@ int untangle_off_wall(StructuredGrid& g, int nh, const QualityLimits& limits) {
     if (i < 1 || i > ni - 2 || k < 2 || k > nk - 2) return;
     region[pid(i, j, k)] = 1;
   };
-  for (int round = 0; round < kUntangleRounds && best > 0; ++round) {
-    std::size_t c = 0;
-    for (int k = 0; k + 1 < nk; ++k)
-      for (int j = 0; j + 1 < nj; ++j)
-        for (int i = 0; i + 1 < ni; ++i, ++c)
-          if (bad[c] && live(c))
-            for (int d = 0; d < 8; ++d) add(i + (d & 1), j + ((d >> 1) & 1), k + (d >> 2));
-    for (int ring = 0; ring <= round; ++ring) {
-      const std::vector<char> r0 = region;
-      for (int k = 0; k < nk; ++k)
-        for (int j = nh - 1; j < nj; ++j)
-          for (int i = 0; i < ni; ++i) {
-            if (!r0[pid(i, j, k)]) continue;
-            for (int d = -1; d <= 1; d += 2) {
-              add(i + d, j, k), add(i, j, k + d);
-              add(i, j + d <= nj - 1 ? j + d : j, k);
-            }
-          }
+  // Two stages: the failing cells first, by their corner Jacobians alone (as before the folds
+  // were repaired, so a grid that ends without folded faces, KVLCC2 coarse, is the same bit for
+  // bit), then, where faces are still folded, cells and folds together, from the first stage's
+  // best grid and a new region.
+  for (const bool unfold : {false, true}) {
+    if (unfold) {
+      if (best.faces == 0) break;
+      g = best_grid;
+      failing(bad);
+      std::fill(region.begin(), region.end(), 0);
     }
-    for (int pass = 0; pass < kUntanglePasses; ++pass)
-      for (int k = 2; k + 1 < nk; ++k)
-        for (int j = nh - 1; j < nj; ++j)
-          for (int i = 1; i + 1 < ni; ++i) {
-            if (!region[pid(i, j, k)]) continue;
-            double s3 = 1.0;  // set below, before the first use
-            struct Measure {
-              double q = 1.0, u = 0.0;
-              [[nodiscard]] bool better_than(const Measure& o) const {
-                return q > o.q + 1e-12 || (q >= o.q - 1e-12 && u > o.u);
-              }
-            };
-            auto quality = [&] {
-              Measure m;
-              for (int ck = k - 1; ck <= k; ++ck)
-                for (int cj = std::max(j - 1, nh - 1); cj <= std::min(j, nj - 2); ++cj)
-                  for (int ci = i - 1; ci <= i; ++ci)
-                    corner_measures(g, ci, cj, ck, hand, tiny, s3, m.q, m.u);
-              return m;
-            };
-            Point3& p = g.point(i, j, k);
-            Point3& mirror = g.point(i, nj - 1 - j, k);
-            auto set = [&](const Point3& v) {
-              p = v;
-              if (&mirror != &p) mirror = Point3(v.x(), -v.y(), v.z());
-            };
-            // Largest ratio of neighbouring edges on the grid lines through the point: a move
-            // may not raise it above the gate's limit (nor above what it was, if higher).
-            auto expansion = [&] {
-              double e = 1.0;
-              auto ratio = [&](const Point3& a, const Point3& b, const Point3& c3) {
-                const double l1 = (b - a).norm(), l2 = (c3 - b).norm();
-                if (l1 < tiny || l2 < tiny) return;
-                e = std::max(e, std::max(l1 / l2, l2 / l1));
-              };
-              for (int o = -2; o <= 0; ++o) {
-                if (i + o >= 0 && i + o + 2 < ni)
-                  ratio(g.point(i + o, j, k), g.point(i + o + 1, j, k), g.point(i + o + 2, j, k));
-                if (j + o >= 0 && j + o + 2 < nj)
-                  ratio(g.point(i, j + o, k), g.point(i, j + o + 1, k), g.point(i, j + o + 2, k));
-                if (k + o >= 0 && k + o + 2 < nk)
-                  ratio(g.point(i, j, k + o), g.point(i, j, k + o + 1), g.point(i, j, k + o + 2));
-              }
-              return e;
-            };
-            double step = std::numeric_limits<double>::infinity(), reach = 0.0;
-            for (int d = -1; d <= 1; d += 2) {
-              const int jj = j + d <= nj - 1 ? j + d : j - 1;
-              for (const Point3& o :
-                   {g.point(i + d, j, k), g.point(i, j, k + d), g.point(i, jj, k)}) {
-                step = std::min(step, (o - p).norm());
-                reach = std::max(reach, (o - p).norm());
+    auto seed = [&](std::size_t c) { return (bad[c] || (unfold && folded[c])) && live(c); };
+    bool work = false;
+    for (std::size_t c = 0; c < bad.size() && !work; ++c) work = seed(c);
+    if (!work) continue;
+    for (int round = 0; round < kUntangleRounds && (unfold ? best.total() : best.cells) > 0;
+         ++round) {
+      std::size_t c = 0;
+      for (int k = 0; k + 1 < nk; ++k)
+        for (int j = 0; j + 1 < nj; ++j)
+          for (int i = 0; i + 1 < ni; ++i, ++c)
+            if (seed(c))
+              for (int d = 0; d < 8; ++d) add(i + (d & 1), j + ((d >> 1) & 1), k + (d >> 2));
+      for (int ring = 0; ring <= round; ++ring) {
+        const std::vector<char> r0 = region;
+        for (int k = 0; k < nk; ++k)
+          for (int j = nh - 1; j < nj; ++j)
+            for (int i = 0; i < ni; ++i) {
+              if (!r0[pid(i, j, k)]) continue;
+              for (int d = -1; d <= 1; d += 2) {
+                add(i + d, j, k), add(i, j, k + d);
+                add(i, j + d <= nj - 1 ? j + d : j, k);
               }
             }
-            s3 = std::max(reach * reach * reach, tiny);
-            Measure q = quality();
-            if (q.q >= kUntangleTarget) continue;
-            const double e_max =
-                std::max(kUntangleExpansion * limits.max_expansion_ratio, expansion());
-            step *= 0.25;
-            const double stop = 1e-3 * step;
-            while (step > stop && q.q < kUntangleTarget) {
-              const Point3 p0 = p;
-              Point3 best_p = p0;
-              Measure best_q = q;
-              for (int axis = 0; axis < 3; ++axis) {
-                if ((axis == 1 && j == nh - 1) || (axis == 2 && j == nj - 1)) continue;
-                for (int sgn = -1; sgn <= 1; sgn += 2) {
-                  Point3 t = p0;
-                  t[axis] += sgn * step;
-                  if (t.z() > 0.0) continue;
-                  set(t);
-                  if (expansion() > e_max) continue;
-                  const Measure qt = quality();
-                  if (qt.better_than(best_q)) best_q = qt, best_p = t;
+      }
+      for (int pass = 0; pass < kUntanglePasses; ++pass)
+        for (int k = 2; k + 1 < nk; ++k)
+          for (int j = nh - 1; j < nj; ++j)
+            for (int i = 1; i + 1 < ni; ++i) {
+              if (!region[pid(i, j, k)]) continue;
+              double s3 = 1.0;  // set below, before the first use
+              // q, u: the corner measures of the point's cells; w (second stage): the smallest
+              // fan-triangle cos of its faces. There the worst of q and w, each relative to its
+              // target, leads: a fold (w <= 0) outweighs any cell above its target.
+              struct Measure {
+                bool unfold = false;
+                double q = 1.0, u = 0.0, w = 1.0;
+                [[nodiscard]] double score() const {
+                  return std::min(std::min(q, kUntangleTarget) / kUntangleTarget,
+                                  std::min(w, kUnfoldTarget) / kUnfoldTarget);
+                }
+                [[nodiscard]] bool done() const {
+                  return unfold ? score() >= 1.0 : q >= kUntangleTarget;
+                }
+                [[nodiscard]] bool better_than(const Measure& o) const {
+                  if (unfold) {
+                    const double s = score(), so = o.score();
+                    if (s > so + 1e-12) return true;
+                    if (s < so - 1e-12) return false;
+                  }
+                  return q > o.q + 1e-12 || (q >= o.q - 1e-12 && u > o.u);
+                }
+              };
+              auto quality = [&] {
+                Measure m;
+                m.unfold = unfold;
+                for (int ck = k - 1; ck <= k; ++ck)
+                  for (int cj = std::max(j - 1, nh - 1); cj <= std::min(j, nj - 2); ++cj)
+                    for (int ci = i - 1; ci <= i; ++ci)
+                      corner_measures(g, ci, cj, ck, hand, tiny, s3, m.q, m.u);
+                if (!unfold) return m;
+                // The 12 faces through the point (its port mirror's are their mirror images).
+                for (int a = -1; a <= 0; ++a)
+                  for (int b = -1; b <= 0; ++b) {
+                    auto face = [&](int d, int fi, int fj, int fk) {
+                      if (fi < 0 || fj < 0 || fk < 0 || fi + (d != 0) >= ni ||
+                          fj + (d != 1) >= nj || fk + (d != 2) >= nk)
+                        return;
+                      const FaceGeo f = index_face(g, d, fi, fj, fk, tol);
+                      if (f.real) m.w = std::min(m.w, f.warp_cos);
+                    };
+                    face(0, i, j + a, k + b);
+                    face(1, i + a, j, k + b);
+                    face(2, i + a, j + b, k);
+                  }
+                return m;
+              };
+              Point3& p = g.point(i, j, k);
+              Point3& mirror = g.point(i, nj - 1 - j, k);
+              auto set = [&](const Point3& v) {
+                p = v;
+                if (&mirror != &p) mirror = Point3(v.x(), -v.y(), v.z());
+              };
+              // Largest ratio of neighbouring edges on the grid lines through the point: a move
+              // may not raise it above the gate's limit (nor above what it was, if higher).
+              auto expansion = [&] {
+                double e = 1.0;
+                auto ratio = [&](const Point3& a, const Point3& b, const Point3& c3) {
+                  const double l1 = (b - a).norm(), l2 = (c3 - b).norm();
+                  if (l1 < tiny || l2 < tiny) return;
+                  e = std::max(e, std::max(l1 / l2, l2 / l1));
+                };
+                for (int o = -2; o <= 0; ++o) {
+                  if (i + o >= 0 && i + o + 2 < ni)
+                    ratio(g.point(i + o, j, k), g.point(i + o + 1, j, k), g.point(i + o + 2, j, k));
+                  if (j + o >= 0 && j + o + 2 < nj)
+                    ratio(g.point(i, j + o, k), g.point(i, j + o + 1, k), g.point(i, j + o + 2, k));
+                  if (k + o >= 0 && k + o + 2 < nk)
+                    ratio(g.point(i, j, k + o), g.point(i, j, k + o + 1), g.point(i, j, k + o + 2));
+                }
+                return e;
+              };
+              double step = std::numeric_limits<double>::infinity(), reach = 0.0;
+              for (int d = -1; d <= 1; d += 2) {
+                const int jj = j + d <= nj - 1 ? j + d : j - 1;
+                for (const Point3& o :
+                     {g.point(i + d, j, k), g.point(i, j, k + d), g.point(i, jj, k)}) {
+                  step = std::min(step, (o - p).norm());
+                  reach = std::max(reach, (o - p).norm());
                 }
               }
-              set(best_p);
-              if (best_q.better_than(q))
-                q = best_q;
-              else
-                step *= 0.5;
+              s3 = std::max(reach * reach * reach, tiny);
+              Measure q = quality();
+              if (q.done()) continue;
+              // Unfolding never lowers the point's smallest corner Jacobian below what it was.
+              const double q_floor =
+                  unfold ? q.q - 1e-12 : -std::numeric_limits<double>::infinity();
+              const double e_max =
+                  std::max(kUntangleExpansion * limits.max_expansion_ratio, expansion());
+              step *= 0.25;
+              const double stop = 1e-3 * step;
+              while (step > stop && !q.done()) {
+                const Point3 p0 = p;
+                Point3 best_p = p0;
+                Measure best_q = q;
+                for (int axis = 0; axis < 3; ++axis) {
+                  if ((axis == 1 && j == nh - 1) || (axis == 2 && j == nj - 1)) continue;
+                  for (int sgn = -1; sgn <= 1; sgn += 2) {
+                    Point3 t = p0;
+                    t[axis] += sgn * step;
+                    if (t.z() > 0.0) continue;
+                    set(t);
+                    if (expansion() > e_max) continue;
+                    const Measure qt = quality();
+                    if (qt.q >= q_floor && qt.better_than(best_q)) best_q = qt, best_p = t;
+                  }
+                }
+                set(best_p);
+                if (best_q.better_than(q))
+                  q = best_q;
+                else
+                  step *= 0.5;
+              }
             }
-          }
-    const int now = failing(bad);
-    if (now < best) {
-      best = now;
-      best_grid = g;
+      // Kept only when fewer cells fail (first stage), or fewer cells plus folded faces and no
+      // more cells (second stage).
+      const Count now = failing(bad);
+      if (unfold ? now.total() < best.total() && now.cells <= best.cells : now.cells < best.cells) {
+        best = now;
+        best_grid = g;
+      }
     }
   }
   g = std::move(best_grid);
-  return best;
+  return best.total();
 }
 
 }  // namespace hullopt::grid::detail

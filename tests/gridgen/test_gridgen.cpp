@@ -11,6 +11,7 @@
 #include <numbers>
 #include <sstream>
 
+#include "face_geometry.hpp"
 #include "hullopt/grid/hull_grid.hpp"
 #include "hullopt/grid/writers.hpp"
 #include "hullopt/nurbs/blend.hpp"
@@ -245,6 +246,24 @@ grid::StructuredGrid mirror_block(int ni) {
   return g;
 }
 
+// Port mirrors starboard exactly, and every point where kept(i, j, k) holds is where it was.
+template <class Kept>
+void expect_mirrored_and_kept(const grid::StructuredGrid& g,
+                              const decltype(grid::StructuredGrid::points)& original, Kept kept) {
+  for (int k = 0; k < g.nk; ++k)
+    for (int j = 0; j < g.nj; ++j)
+      for (int i = 0; i < g.ni; ++i) {
+        const auto& p = g.point(i, j, k);
+        const auto& m = g.point(i, g.nj - 1 - j, k);
+        EXPECT_EQ(p.x(), m.x());
+        EXPECT_EQ(p.y(), -m.y());
+        EXPECT_EQ(p.z(), m.z());
+        if (kept(i, j, k))
+          EXPECT_EQ(p, original[static_cast<std::size_t>(i + g.ni * (j + g.nj * k))])
+              << i << " " << j << " " << k;
+      }
+}
+
 }  // namespace
 
 // A mirror-symmetric O-O-like block (y from -1 to 1, keel row j = nh - 1 on y = 0, k outward
@@ -267,20 +286,9 @@ TEST(VolumeRepair, UntanglesAFoldOffTheWallAndLeavesValidGridsAlone) {
   EXPECT_EQ(r.negative_pyramids, 0u);
   EXPECT_GT(r.min_jacobian, 0.0);
   EXPECT_TRUE(r.passed) << (r.failures.empty() ? "" : r.failures.front());
-  for (int k = 0; k < g.nk; ++k)
-    for (int j = 0; j < g.nj; ++j)
-      for (int i = 0; i < g.ni; ++i) {
-        const auto& p = g.point(i, j, k);
-        const auto& m = g.point(i, g.nj - 1 - j, k);
-        EXPECT_EQ(p.x(), m.x());
-        EXPECT_EQ(p.y(), -m.y());
-        EXPECT_EQ(p.z(), m.z());
-        const bool near = std::abs(i - 4) <= 4 && std::abs(k - 3) <= 4;
-        if (k <= 1 || !near) {
-          EXPECT_EQ(p, original[static_cast<std::size_t>(i + g.ni * (j + g.nj * k))])
-              << i << " " << j << " " << k;
-        }
-      }
+  expect_mirrored_and_kept(g, original, [](int i, int, int k) {
+    return k <= 1 || std::abs(i - 4) > 4 || std::abs(k - 3) > 4;
+  });
   for (int k = 0; k < g.nk; ++k)
     for (int i = 0; i < g.ni; ++i) EXPECT_EQ(g.point(i, nh - 1, k).y(), 0.0);
   // A wall-layer cell inverted (a first-layer point pushed through the wall): a surface-grid
@@ -318,19 +326,50 @@ TEST(VolumeRepair, UntanglesAFoldAwayFromAnInvertedWallCell) {
   EXPECT_GT(grid::detail::untangle_off_wall(g, nh, {}), 0);  // the wall cells still fail
   EXPECT_EQ(fails_near(0, 8), 0u);
   EXPECT_GT(fails_near(9, 15), 0u);
-  for (int k = 0; k < g.nk; ++k)
-    for (int j = 0; j < g.nj; ++j)
-      for (int i = 0; i < g.ni; ++i) {
-        const auto& p = g.point(i, j, k);
-        const auto& m = g.point(i, g.nj - 1 - j, k);
-        EXPECT_EQ(p.x(), m.x());
-        EXPECT_EQ(p.y(), -m.y());
-        EXPECT_EQ(p.z(), m.z());
-        if (k <= 1 && i != 13) {
-          EXPECT_EQ(p, original[static_cast<std::size_t>(i + g.ni * (j + g.nj * k))])
-              << i << " " << j << " " << k;
-        }
-      }
+  expect_mirrored_and_kept(g, original, [](int i, int, int k) { return k <= 1 && i != 13; });
+}
+
+// A j face above the first layer folded over itself (four of its points pushed: warp about
+// 128 deg) while every cell keeps positive corner Jacobians and face pyramids: the untangling
+// used to leave such a grid as it was (nothing failed its cell checks). It must unfold the face
+// without lowering the smallest corner Jacobian, moving the wall or the first layer, or breaking
+// the mirror symmetry.
+TEST(VolumeRepair, UnfoldsAFaceFoldedOverItselfWithValidCells) {
+  grid::StructuredGrid g = mirror_block(9);
+  const int nh = 5;
+  const struct {
+    int i, k;
+    Eigen::Vector3d d;
+  } pushed[] = {{4, 3, {0.036, 0.027, 0.009}},
+                {4, 4, {0.006, -0.177, 0.015}},
+                {5, 3, {-0.079, 0.005, 0.009}},
+                {5, 4, {-0.016, 0.068, -0.043}}};
+  for (const auto& p : pushed) {
+    g.point(p.i, 6, p.k) += p.d;
+    const Eigen::Vector3d& s = g.point(p.i, 6, p.k);
+    g.point(p.i, 2, p.k) = Eigen::Vector3d(s.x(), -s.y(), s.z());
+  }
+  const auto original = g.points;
+  const auto before = grid::assess_quality(g);
+  ASSERT_EQ(before.negative_cells, 0u);
+  ASSERT_EQ(before.negative_pyramids, 0u);
+  ASSERT_GT(before.min_jacobian, 0.0);
+  ASSERT_EQ(before.warped_faces, 2u);  // the j face at j = 6 and its port mirror
+  ASSERT_GT(before.max_face_warp_deg, 120.0);
+  std::vector<char> cells;
+  EXPECT_EQ(grid::detail::folded_face_cells(g, 90.0, cells), before.warped_faces);
+  EXPECT_EQ(std::count(cells.begin(), cells.end(), 1), 4);  // two cells on each face
+  EXPECT_EQ(grid::detail::untangle_off_wall(g, nh, {}), 0);
+  const auto r = grid::assess_quality(g);
+  EXPECT_EQ(r.warped_faces, 0u);
+  EXPECT_LT(r.max_face_warp_deg, 90.0);
+  EXPECT_EQ(r.negative_cells, 0u);
+  EXPECT_EQ(r.negative_pyramids, 0u);
+  EXPECT_GE(r.min_jacobian, before.min_jacobian);
+  // The pushes shortened an i edge (expansion above the gate's limit): no move may raise it.
+  EXPECT_LE(r.max_expansion_ratio, before.max_expansion_ratio);
+  EXPECT_NE(g.points, original);
+  expect_mirrored_and_kept(g, original, [](int, int, int k) { return k <= 1; });
 }
 
 using hullopt::test::twisted_wall_cell;
