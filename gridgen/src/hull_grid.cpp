@@ -148,7 +148,8 @@ detail::SurfaceGrid surface_grid(const nurbs::HullSurface& hull,
   std::optional<double> x_cluster;
   if (st.propeller) x_cluster = st.propeller->x;
   return detail::make_surface_grid(hull, projector, st.cells.i + 1, st.cells.j / 2 + 1, x_cluster,
-                                   cap_sweeps, true, st.cap_layout);
+                                   cap_sweeps, true, st.cap_layout, detail::CapRays::Off, true,
+                                   true, st.transom_keel_by_arc);
 }
 
 HullGrid build_once(const nurbs::HullSurface& hull, const GridSettings& st, int cap_sweeps) {

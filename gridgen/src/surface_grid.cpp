@@ -642,7 +642,8 @@ CapTangle tangled_cap_quads(const SurfaceGrid& g, std::vector<char>* mark, int c
 SurfaceGrid make_surface_grid(const nurbs::HullSurface& hull, const HullProjector& projector,
                               int ni, int nh, std::optional<double> x_cluster, int cap_sweeps,
                               bool untangle_caps, const std::optional<CapLayout>& layout,
-                              CapRays cap_rays, bool perspective_caps, bool stern_keel_by_arc) {
+                              CapRays cap_rays, bool perspective_caps, bool stern_keel_by_arc,
+                              bool transom_keel_by_arc) {
   const double L = hull.lpp;
   const double tol = 1e-3 * L;  // chaining gap: trimmed multi-patch files leave small seams
   if (ni < 8 || nh < 4)
@@ -1511,13 +1512,26 @@ SurfaceGrid make_surface_grid(const nurbs::HullSurface& hull, const HullProjecto
   // as laid out (SurfaceGrid::scale_points, and the middle stations' end spacing below), so the
   // change stays local to the stern (before, it moved d_min by 2 mm and with it every line).
   std::vector<std::pair<std::size_t, Point3>> keel_laid_out;  // the points it moved, as laid out
+  // A transom stern's cap (KVLCC2 at medium size; off by default, GridSettings): the keel row
+  // from the skeg's aft corner (the first ring, going aft from the boundary, whose keel point
+  // lies aft of both neighbours: the profile turns forward up the sternpost there) to the pole
+  // ring, over the pole rings laid out by distance; half the girth rows follow.
+  const bool transom = !views[1].waterline.empty();
   if (stern_keel_by_arc && !frontal_ok && perspective_caps && views[1].central &&
-      views[1].waterline.empty()) {
+      (!transom || transom_keel_by_arc)) {
+    const int rows = transom ? (nh - 1) / 2 : kSternRingRows;
+    int q0max = na;
+    for (int q = na - 1; transom && q > 3; --q)
+      if (g.at(ni - 1 - q, 0).x() > g.at(ni - q, 0).x() &&
+          g.at(ni - 1 - q, 0).x() > g.at(ni - 2 - q, 0).x()) {
+        q0max = q;
+        break;
+      }
     const std::vector<Point3> laid_out = g.points;
     const auto state0 = std::tuple{g.points, g.normals, hits, front};
     const Point2 p0 = image(views[1], stern.pole);
     const Point2 b0 = stern.boundary[0] - p0;  // the keel's image ray
-    for (int q0 = na; q0 > 2; --q0) {
+    for (int q0 = q0max; q0 > 2; --q0) {
       std::vector<Point3> row;  // ring q0 to the pole ring (q = 1)
       for (int q = q0; q >= 1; --q) row.push_back(g.at(ni - 1 - q, 0));
       std::vector<double> arc(row.size(), 0.0);
@@ -1560,8 +1574,8 @@ SurfaceGrid make_surface_grid(const nurbs::HullSurface& hull, const HullProjecto
                            image(views[1], laid_out[static_cast<std::size_t>(i)]))
                               .dot(b0) /
                           std::max(b0.squaredNorm(), 1e-30);
-        for (int h = 1; h <= kSternRingRows && h < nh - 1; ++h) {
-          const double share = 1.0 - static_cast<double>(h) / (kSternRingRows + 1);
+        for (int h = 1; h <= rows && h < nh - 1; ++h) {
+          const double share = 1.0 - static_cast<double>(h) / (rows + 1);
           const std::size_t n = static_cast<std::size_t>(i + ni * h);
           put_central(i, h,
                       front[n] + share * ds * (stern.boundary[static_cast<std::size_t>(h)] - p0),
@@ -1573,7 +1587,7 @@ SurfaceGrid make_surface_grid(const nurbs::HullSurface& hull, const HullProjecto
         break;
       }
       for (int q = q0 - 1; q >= 2; --q)
-        for (int h = 0; h <= kSternRingRows && h < nh - 1; ++h) {
+        for (int h = 0; h <= rows && h < nh - 1; ++h) {
           const std::size_t id = static_cast<std::size_t>(ni - 1 - q + ni * h);
           keel_laid_out.emplace_back(id, laid_out[id]);
         }

@@ -124,12 +124,14 @@ enum class CapRays {
 /// test the frontal cap; docs/grid.md, "Perspective caps"). stern_keel_by_arc: a perspective
 /// stern cap whose waterline closes at the pole (KCS) gets its keel row evened by 3D arc length,
 /// the rings following their keel points (off only to test that it acts; docs/grid.md).
+/// transom_keel_by_arc: the same for a transom stern's cap (KVLCC2), from the skeg's aft corner;
+/// off by default (GridSettings::transom_keel_by_arc, docs/grid.md "Transom keel row by arc").
 SurfaceGrid make_surface_grid(const nurbs::HullSurface& hull, const HullProjector& projector,
                               int ni, int nh, std::optional<double> x_cluster, int cap_sweeps = 12,
                               bool untangle_caps = true,
                               const std::optional<CapLayout>& layout = std::nullopt,
                               CapRays cap_rays = CapRays::Off, bool perspective_caps = true,
-                              bool stern_keel_by_arc = true);
+                              bool stern_keel_by_arc = true, bool transom_keel_by_arc = false);
 
 struct CapTangle {
   int reflex = 0;  ///< cap quads with a straight or reflex corner in 3D

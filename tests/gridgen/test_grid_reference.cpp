@@ -610,3 +610,41 @@ TEST(SharedHullKcs, SternKeelRowByArcLengthLowersTheSternExpansionAtCoarse) {
 TEST(SharedHullKcs, SternKeelRowByArcLengthLeavesNoFailingCellAtMedium) {
   check_kcs_stern_keel_row(grid::GridLevel::Medium);
 }
+
+// KVLCC2's transom stern cap at medium size: its keel row, each point lifted on its own ray
+// from the view point, runs up the sternpost into the concave corner under the counter with
+// wall spacings 0.025, 0.024, 0.0195, 0.038, 0.098 m (i 72-77), and the marched lines from the
+// corner converge (i 74-75: 0.0195 m at the wall, 0.0053 m at k 30): i expansion 5.35 at i 74,
+// j 24, k 30. Evened by 3D arc length from the skeg's aft corner (i 70) to the pole ring, half
+// the girth rows following (GridSettings::transom_keel_by_arc, off by default because KVLCC2
+// fine gets worse, docs/grid.md), the grid's max expansion is under the gate's limit with no
+// non-positive cell, no failing face pyramid and fewer faces folded over themselves; with the
+// option off the same build has the 5.35.
+TEST(SharedHullKvlcc2, TransomKeelRowByArcLengthBringsTheMediumExpansionUnderTheLimit) {
+  const auto path =
+      std::filesystem::path(HULLOPT_SHARED_DIR) / "reference/hulls/kvlcc2/ship_kvlcc2.igs";
+  if (!std::filesystem::exists(path))
+    GTEST_SKIP() << path << " not found: the shared reference hulls are not checked out";
+  const auto hull = ship_frame_hull(path, 0.3586);
+  grid::GridSettings st;
+  st.cells = grid::cell_counts(grid::GridLevel::Medium);
+  const auto off = grid::build_hull_grid_unchecked(hull, st);
+  st.transom_keel_by_arc = true;
+  const auto on = grid::build_hull_grid_unchecked(hull, st);
+  EXPECT_GT(off.report.max_expansion_ratio, st.limits.max_expansion_ratio);
+  EXPECT_LE(on.report.max_expansion_ratio, st.limits.max_expansion_ratio)
+      << on.report.max_expansion_at;
+  EXPECT_EQ(on.report.negative_cells, 0u);
+  EXPECT_EQ(on.report.negative_pyramids, 0u);
+  EXPECT_LT(on.report.warped_faces, off.report.warped_faces);
+  EXPECT_GE(on.report.min_jacobian, off.report.min_jacobian);
+  std::printf(
+      "KVLCC2 medium, transom keel row by arc off / on: max expansion %.3f (%s) / %.3f (%s); "
+      "non-positive cells %zu / %zu; failing face pyramids %zu / %zu; folded faces %zu / %zu; "
+      "min Jacobian %.4g / %.4g\n",
+      off.report.max_expansion_ratio, off.report.max_expansion_at.c_str(),
+      on.report.max_expansion_ratio, on.report.max_expansion_at.c_str(), off.report.negative_cells,
+      on.report.negative_cells, off.report.negative_pyramids, on.report.negative_pyramids,
+      off.report.warped_faces, on.report.warped_faces, off.report.min_jacobian,
+      on.report.min_jacobian);
+}

@@ -59,6 +59,11 @@ struct GridSettings {
   EllipticMethod elliptic = EllipticMethod::Laplace;
   int smoothing_iterations = 60;  ///< elliptic (Laplace) sweeps over the outer part of the grid
   int poisson_sweeps = 120;       ///< k-line SOR sweeps of the Poisson solver (+100 wall polish)
+  /// A transom stern's perspective cap (KVLCC2) gets its keel row evened by 3D arc length from
+  /// the skeg's aft corner to the pole ring, half the girth rows following. Off by default: it
+  /// clears KVLCC2 medium's keel-column expansion (5.35 -> 3.07) but makes KVLCC2 fine worse
+  /// (docs/grid.md, "Transom keel row by arc length").
+  bool transom_keel_by_arc = false;
   QualityLimits limits;
 };
 
