@@ -149,7 +149,7 @@ detail::SurfaceGrid surface_grid(const nurbs::HullSurface& hull,
   if (st.propeller) x_cluster = st.propeller->x;
   return detail::make_surface_grid(hull, projector, st.cells.i + 1, st.cells.j / 2 + 1, x_cluster,
                                    cap_sweeps, true, st.cap_layout, detail::CapRays::Off, true,
-                                   true, st.transom_keel_by_arc);
+                                   true, st.transom_keel_row == TransomKeelRow::ByArc);
 }
 
 HullGrid build_once(const nurbs::HullSurface& hull, const GridSettings& st, int cap_sweeps) {
@@ -657,7 +657,18 @@ HullGrid build_once(const nurbs::HullSurface& hull, const GridSettings& st, int 
 }  // namespace
 
 HullGrid build_hull_grid_unchecked(const nurbs::HullSurface& hull, const GridSettings& st) {
-  return build_once(hull, st, kCapSweeps);
+  if (st.transom_keel_row != TransomKeelRow::ByArcWhereLaidOutFails)
+    return build_once(hull, st, kCapSweeps);
+  GridSettings laid_out = st;
+  laid_out.transom_keel_row = TransomKeelRow::LaidOut;
+  HullGrid out = build_once(hull, laid_out, kCapSweeps);
+  if (out.report.passed) return out;
+  // The evened keel row helps where the keel column over a skeg slot is squeezed (KVLCC2
+  // medium) and hurts elsewhere (KVLCC2 fine), so it is used only where it passes the gate.
+  GridSettings by_arc = st;
+  by_arc.transom_keel_row = TransomKeelRow::ByArc;
+  HullGrid evened = build_once(hull, by_arc, kCapSweeps);
+  return evened.report.passed ? evened : out;
 }
 
 CapLayout cap_layout(const nurbs::HullSurface& hull, const GridSettings& st) {

@@ -616,10 +616,11 @@ TEST(SharedHullKcs, SternKeelRowByArcLengthLeavesNoFailingCellAtMedium) {
 // wall spacings 0.025, 0.024, 0.0195, 0.038, 0.098 m (i 72-77), and the marched lines from the
 // corner converge (i 74-75: 0.0195 m at the wall, 0.0053 m at k 30): i expansion 5.35 at i 74,
 // j 24, k 30. Evened by 3D arc length from the skeg's aft corner (i 70) to the pole ring, half
-// the girth rows following (GridSettings::transom_keel_by_arc, off by default because KVLCC2
-// fine gets worse, docs/grid.md), the grid's max expansion is under the gate's limit with no
-// non-positive cell, no failing face pyramid and fewer faces folded over themselves; with the
-// option off the same build has the 5.35.
+// the girth rows following (TransomKeelRow::ByArc; by default only where the grid as laid out
+// fails and the evened one passes, because KVLCC2 fine gets worse, docs/grid.md), the grid's max
+// expansion is under the gate's limit and, with the off-wall untangling's unfolding, the grid
+// passes the gate (no non-positive cell, failing face pyramid or folded face); laid out, the
+// same build has the 5.35, and the default keeps the evened grid.
 TEST(SharedHullKvlcc2, TransomKeelRowByArcLengthBringsTheMediumExpansionUnderTheLimit) {
   const auto path =
       std::filesystem::path(HULLOPT_SHARED_DIR) / "reference/hulls/kvlcc2/ship_kvlcc2.igs";
@@ -628,16 +629,23 @@ TEST(SharedHullKvlcc2, TransomKeelRowByArcLengthBringsTheMediumExpansionUnderThe
   const auto hull = ship_frame_hull(path, 0.3586);
   grid::GridSettings st;
   st.cells = grid::cell_counts(grid::GridLevel::Medium);
+  st.transom_keel_row = grid::TransomKeelRow::LaidOut;
   const auto off = grid::build_hull_grid_unchecked(hull, st);
-  st.transom_keel_by_arc = true;
+  st.transom_keel_row = grid::TransomKeelRow::ByArc;
   const auto on = grid::build_hull_grid_unchecked(hull, st);
   EXPECT_GT(off.report.max_expansion_ratio, st.limits.max_expansion_ratio);
   EXPECT_LE(on.report.max_expansion_ratio, st.limits.max_expansion_ratio)
       << on.report.max_expansion_at;
   EXPECT_EQ(on.report.negative_cells, 0u);
   EXPECT_EQ(on.report.negative_pyramids, 0u);
-  EXPECT_LT(on.report.warped_faces, off.report.warped_faces);
+  EXPECT_EQ(on.report.warped_faces, 0u);
   EXPECT_GE(on.report.min_jacobian, off.report.min_jacobian);
+  EXPECT_FALSE(off.report.passed);
+  EXPECT_TRUE(on.report.passed) << (on.report.failures.empty() ? "" : on.report.failures[0]);
+  // The default tries the evened row because the laid-out grid fails, and keeps it (it passes).
+  st.transom_keel_row = grid::TransomKeelRow::ByArcWhereLaidOutFails;
+  const auto chosen = grid::build_hull_grid_unchecked(hull, st);
+  EXPECT_TRUE(chosen.grid.points == on.grid.points);
   std::printf(
       "KVLCC2 medium, transom keel row by arc off / on: max expansion %.3f (%s) / %.3f (%s); "
       "non-positive cells %zu / %zu; failing face pyramids %zu / %zu; folded faces %zu / %zu; "

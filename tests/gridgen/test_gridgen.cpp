@@ -258,9 +258,10 @@ void expect_mirrored_and_kept(const grid::StructuredGrid& g,
         EXPECT_EQ(p.x(), m.x());
         EXPECT_EQ(p.y(), -m.y());
         EXPECT_EQ(p.z(), m.z());
-        if (kept(i, j, k))
+        if (kept(i, j, k)) {
           EXPECT_EQ(p, original[static_cast<std::size_t>(i + g.ni * (j + g.nj * k))])
               << i << " " << j << " " << k;
+        }
       }
 }
 

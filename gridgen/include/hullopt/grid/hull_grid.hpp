@@ -42,6 +42,13 @@ struct CapLayout {
 /// control functions that hold the marched first-cell spacing and orthogonality at the hull.
 enum class EllipticMethod { Laplace, Poisson };
 
+/// How a transom stern's cap lays out its keel row (GridSettings::transom_keel_row).
+enum class TransomKeelRow {
+  LaidOut,                 ///< as the cap's rings put it
+  ByArc,                   ///< evened by 3D arc length (tests, diagnosis)
+  ByArcWhereLaidOutFails,  ///< evened only when the grid as laid out fails the gate and it passes
+};
+
 struct GridSettings {
   CellCounts cells = cell_counts(GridLevel::Medium);
   /// Unset: each cap's length is the shortest that works on this hull (from a short list) and
@@ -59,11 +66,12 @@ struct GridSettings {
   EllipticMethod elliptic = EllipticMethod::Laplace;
   int smoothing_iterations = 60;  ///< elliptic (Laplace) sweeps over the outer part of the grid
   int poisson_sweeps = 120;       ///< k-line SOR sweeps of the Poisson solver (+100 wall polish)
-  /// A transom stern's perspective cap (KVLCC2) gets its keel row evened by 3D arc length from
-  /// the skeg's aft corner to the pole ring, half the girth rows following. Off by default: it
-  /// clears KVLCC2 medium's keel-column expansion (5.35 -> 3.07) but makes KVLCC2 fine worse
-  /// (docs/grid.md, "Transom keel row by arc length").
-  bool transom_keel_by_arc = false;
+  /// A transom stern's perspective cap (KVLCC2): its keel row as laid out, or evened by 3D arc
+  /// length from the skeg's aft corner to the pole ring, half the girth rows following. The
+  /// evening clears KVLCC2 medium's keel-column expansion (5.35 -> 3.07) but makes KVLCC2 fine
+  /// worse (docs/grid.md, "Transom keel row by arc length"), so by default it is tried only when
+  /// the grid as laid out fails the gate, and kept only when it passes.
+  TransomKeelRow transom_keel_row = TransomKeelRow::ByArcWhereLaidOutFails;
   QualityLimits limits;
 };
 
