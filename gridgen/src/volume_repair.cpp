@@ -59,7 +59,8 @@ void corner_measures(const StructuredGrid& g, int i, int j, int k, int hand, dou
 // halved when no move helps), keel points in y = 0, waterline points in z = 0, port the mirror
 // of starboard. Wall and first-layer points never move (first-cell height and wall
 // angle unchanged); a grid without failing cells is never touched, nor are the columns over a
-// failing wall-layer cell (a surface grid defect no move above the first layer can cure).
+// wall-layer cell failing the cell test (a surface grid defect no move above the first layer
+// can cure).
 // A round's result is kept only when fewer cells plus folded faces fail and no more cells do.
 // Returns the failing cells plus folded faces.
 int untangle_off_wall(StructuredGrid& g, int nh, const QualityLimits& limits) {
@@ -89,22 +90,30 @@ int untangle_off_wall(StructuredGrid& g, int nh, const QualityLimits& limits) {
   std::vector<char> bad;
   Count best = failing(bad);
   if (best.total() == 0) return 0;
-  // A failing wall-layer cell sits on an inverted or degenerate wall quad (the surface grid):
-  // nothing above the first layer can make it valid, and the column above it fails with it.
-  // Those columns (and their neighbours) are left out, but failing cells elsewhere are still
-  // untangled: skipping the whole grid made a distant cell (KCS's bow, k 17-27) depend on a
-  // wall cell at the other end of the ship.
+  // A wall-layer cell failing the cell test sits on an inverted or degenerate wall quad (the
+  // surface grid): nothing above the first layer can make it valid, and the column above it
+  // fails with it. Those columns (and their neighbours) are left out, but failing cells
+  // elsewhere are still untangled: skipping the whole grid made a distant cell (KCS's bow,
+  // k 17-27) depend on a wall cell at the other end of the ship. A wall-layer cell failing its
+  // face pyramids only (a first layer too thin for its twisted wall quad, KCS at Rn 1.4e7) says
+  // nothing about the column above: leaving those out kept 8 bow-pole cells of KCS's
+  // self-propulsion grid from being seeded. No wall-layer cell changes here (its points stay
+  // put), so the rounds stop once only those fail.
+  const std::vector<char> pos0 = positive_cells(g, limits.min_jacobian);
   std::vector<char> dead(static_cast<std::size_t>((ni - 1) * (nj - 1)), 0);
   bool any_dead = false;
+  int wall_fails = 0;
   for (int j = 0; j + 1 < nj; ++j)
-    for (int i = 0; i + 1 < ni; ++i)
-      if (bad[static_cast<std::size_t>(i + (ni - 1) * j)]) {
+    for (int i = 0; i + 1 < ni; ++i) {
+      wall_fails += bad[static_cast<std::size_t>(i + (ni - 1) * j)] != 0;
+      if (!pos0[static_cast<std::size_t>(i + (ni - 1) * j)]) {
         any_dead = true;
         for (int dj = -1; dj <= 1; ++dj)
           for (int di = -1; di <= 1; ++di)
             if (i + di >= 0 && i + di + 1 < ni && j + dj >= 0 && j + dj + 1 < nj)
               dead[static_cast<std::size_t>(i + di + (ni - 1) * (j + dj))] = 1;
       }
+    }
   auto live = [&](std::size_t c) {
     return !any_dead || !dead[c % static_cast<std::size_t>((ni - 1) * (nj - 1))];
   };
@@ -131,8 +140,8 @@ int untangle_off_wall(StructuredGrid& g, int nh, const QualityLimits& limits) {
     bool work = false;
     for (std::size_t c = 0; c < bad.size() && !work; ++c) work = seed(c);
     if (!work) continue;
-    for (int round = 0; round < kUntangleRounds && (unfold ? best.total() : best.cells) > 0;
-         ++round) {
+    for (int round = 0;
+         round < kUntangleRounds && (unfold ? best.total() : best.cells) > wall_fails; ++round) {
       std::size_t c = 0;
       for (int k = 0; k + 1 < nk; ++k)
         for (int j = 0; j + 1 < nj; ++j)

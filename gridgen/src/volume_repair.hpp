@@ -13,8 +13,9 @@ namespace hullopt::grid::detail {
 /// Jacobian of their cells and unfold their faces (the cells next to a face folded over itself
 /// count as failing); wall (k = 0), first-layer (k = 1), polar and outer points stay put.
 /// A grid without failing cells or folded faces is left as it is, and so are the columns (with
-/// their neighbours) over a failing wall-layer cell (k = 0: an inverted wall quad, which no move
-/// above the first layer can cure); failing cells elsewhere are still untangled. Returns the cells
+/// their neighbours) over a wall-layer cell (k = 0) failing the cell test (an inverted wall quad,
+/// which no move above the first layer can cure; one failing only its face pyramids does not
+/// count); failing cells elsewhere are still untangled. Returns the cells
 /// still failing (cell test and, when the limits gate it, the face pyramids) plus the faces
 /// still folded over themselves.
 int untangle_off_wall(StructuredGrid& grid, int nh, const QualityLimits& limits);

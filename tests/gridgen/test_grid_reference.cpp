@@ -610,3 +610,37 @@ TEST(SharedHullKcs, SternKeelRowByArcLengthLowersTheSternExpansionAtCoarse) {
 TEST(SharedHullKcs, SternKeelRowByArcLengthLeavesNoFailingCellAtMedium) {
   check_kcs_stern_keel_row(grid::GridLevel::Medium);
 }
+
+// KCS's self-propulsion grid (Rn 1.4e7, propeller refinement): 16 wall-layer cells fail their
+// face pyramids only (a first layer too thin for its twisted wall quads, with the thickening at
+// its cap), and the untangling used to leave their columns (and neighbours) out as if their wall
+// quads were inverted, so 8 cells next to the bow pole (i 1-2, k 26-27) stayed non-positive and
+// 2 faces folded. Only the wall-layer pyramids may remain.
+TEST(SharedHullKcs, SelfPropulsionGridUntanglesNextToWallCellsFailingOnlyTheirPyramids) {
+  const auto path = std::filesystem::path(HULLOPT_SHARED_DIR) / "reference/hulls/kcs/ship_kcs.igs";
+  if (!std::filesystem::exists(path))
+    GTEST_SKIP() << path << " not found: the shared reference hulls are not checked out";
+  grid::GridSettings s;
+  s.cells = grid::cell_counts(grid::GridLevel::Coarse);
+  s.reynolds = 1.4e7;
+  s.propeller = grid::PropellerDisk{7.1512, -0.2120, 0.25, 0.18};
+  const auto g = grid::build_hull_grid_unchecked(ship_frame_hull(path, 0.3418), s);
+  EXPECT_EQ(g.report.negative_cells, 0u);
+  EXPECT_EQ(g.report.warped_faces, 0u);
+  EXPECT_GT(g.report.min_jacobian, 0.0);
+  const auto pos = grid::positive_cells(g.grid, s.limits.min_jacobian);
+  const auto pyr = grid::pyramid_valid_cells(g.grid);
+  std::size_t wall = 0, off = 0, c = 0;
+  for (int k = 0; k + 1 < g.grid.nk; ++k)
+    for (int j = 0; j + 1 < g.grid.nj; ++j)
+      for (int i = 0; i + 1 < g.grid.ni; ++i, ++c) {
+        EXPECT_TRUE(pos[c]) << i << " " << j << " " << k;
+        if (!pyr[c]) ++(k == 0 ? wall : off);
+      }
+  EXPECT_EQ(off, 0u) << "failing face pyramids above the wall layer";
+  std::printf(
+      "KCS self-propulsion coarse: %zu non-positive cells, %zu failing pyramids (%zu cells "
+      "in the wall layer), %zu folded faces, min Jacobian %.4f\n",
+      g.report.negative_cells, g.report.negative_pyramids, wall, g.report.warped_faces,
+      g.report.min_jacobian);
+}
