@@ -96,6 +96,11 @@ void run_rans(const RansOptions& o) {
   const rans::RunReport rep =
       solver->run(o.iterations);  // DivergenceError: exit 1, nothing written
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  if (rep.divergence_restarts > 0)
+    std::printf(
+        "diverged and started again %d time(s), each at half the pressure relaxation, now %g "
+        "(automatic relaxation, docs/rans.md); iterations counted from the last start\n",
+        rep.divergence_restarts, solver->pressure_relaxation());
   if (const int drop = solver->pressure_relaxation_drop(); drop > 0)
     std::printf(
         "pressure relaxation 1 -> %g after iteration %d: the continuity residual was %.3g "
@@ -182,7 +187,8 @@ void run_rans(const RansOptions& o) {
   // end and the iteration it dropped after (0: never).
   j["pressure_relaxation"] = {{"mode", auto_relaxation ? "auto" : "set"},
                               {"final", solver->pressure_relaxation()},
-                              {"dropped_at_iteration", solver->pressure_relaxation_drop()}};
+                              {"dropped_at_iteration", solver->pressure_relaxation_drop()},
+                              {"divergence_restarts", solver->divergence_restarts()}};
   if (have_wake) {
     j["wake"] = {{"x_m", wk.x},
                  {"y_m", wk.y},

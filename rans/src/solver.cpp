@@ -73,6 +73,9 @@ struct Solver::Impl {
   // alpha_p_drop).
   double alpha_p = 1.0;
   int alpha_p_drop = 0;
+  // Automatic relaxation after a divergence: the ceiling it restarted with, and how often.
+  double alpha_p_cap = 1.0;
+  int divergence_restarts = 0;
 
   // Work arrays.
   std::vector<Mat3> gradU;  // gradU[c](a, b) = d u_a / d x_b
@@ -674,6 +677,8 @@ Solver::Solver(const grid::StructuredGrid& grid, Settings settings)
     throw SetupError("pressure_relaxation must be in (0, 1]");
   if (!(settings.stall_pressure_relaxation > 0.0 && settings.stall_pressure_relaxation <= 1.0))
     throw SetupError("stall_pressure_relaxation must be in (0, 1]");
+  if (!(settings.min_pressure_relaxation > 0.0 && settings.min_pressure_relaxation <= 1.0))
+    throw SetupError("min_pressure_relaxation must be in (0, 1]");
   {
     const StallRule& r = settings.pressure_stall;
     if (!(r.start >= 1 && r.window >= 1 && r.level >= 0.0 && r.progress > 0.0))
@@ -800,6 +805,9 @@ double Solver::pressure_relaxation() const {
 int Solver::pressure_relaxation_drop() const {
   return impl_->alpha_p_drop;
 }
+int Solver::divergence_restarts() const {
+  return impl_->divergence_restarts;
+}
 std::span<const double> Solver::turbulent_kinetic_energy() const {
   return impl_->kt;
 }
@@ -824,8 +832,34 @@ RunReport Solver::run(int max_iterations) {
   if (max_iterations < 0) throw SetupError("run(): negative iteration count");
   RunReport rep;
   const std::size_t first = I.history.size();
+  // Automatic relaxation: where this call starts again, at half the pressure relaxation, if it
+  // diverges (a fast blow-up the stall rule cannot see; KCS's stern cap, docs/rans.md).
+  std::optional<State> start;
+  if (!I.s.pressure_relaxation && 0.5 * I.alpha_p >= I.s.min_pressure_relaxation) start = state();
   for (int it = 0; it < max_iterations; ++it) {
-    I.iterate();
+    try {
+      I.iterate();
+    } catch (const DivergenceError& e) {
+      const double next = 0.5 * I.alpha_p;
+      if (!start || next < I.s.min_pressure_relaxation) {
+        if (I.divergence_restarts == 0) throw;
+        throw DivergenceError(std::string(e.what()) + " (after " +
+                                  std::to_string(I.divergence_restarts) +
+                                  " restart(s) at a lower pressure relaxation, the last at " +
+                                  std::to_string(I.alpha_p) + ")",
+                              e.iteration(), e.cell());
+      }
+      const int restarts = I.divergence_restarts + 1;
+      set_state(*start);
+      I.alpha_p_cap = next;
+      I.alpha_p = next;
+      I.divergence_restarts = restarts;
+      const int done = rep.divergence_restarts + 1;
+      rep = RunReport{};
+      rep.divergence_restarts = done;
+      it = -1;
+      continue;
+    }
     ++rep.iterations;
     if (I.converged()) {
       rep.converged = true;
@@ -834,7 +868,7 @@ RunReport Solver::run(int max_iterations) {
     // Automatic pressure relaxation: give up on 1 once, when continuity stalls (docs/rans.md).
     if (!I.s.pressure_relaxation && I.alpha_p_drop == 0 &&
         continuity_stalled(I.history, I.s.pressure_stall)) {
-      I.alpha_p = I.s.stall_pressure_relaxation;
+      I.alpha_p = std::min(I.s.stall_pressure_relaxation, I.alpha_p_cap);
       I.alpha_p_drop = I.iterations;
       rep.pressure_relaxation_drop = I.iterations;
     }
@@ -927,6 +961,8 @@ State Solver::state() const {
   st.history = I.history;
   st.pressure_relaxation = I.alpha_p;
   st.pressure_relaxation_drop = I.alpha_p_drop;
+  st.pressure_relaxation_cap = I.alpha_p_cap < 1.0 ? I.alpha_p_cap : 0.0;
+  st.divergence_restarts = I.divergence_restarts;
   return st;
 }
 
@@ -965,7 +1001,9 @@ void Solver::set_state(State st) {
   // An explicit pressure relaxation stays as set; the automatic one continues where the state was.
   if (!I.s.pressure_relaxation) {
     I.alpha_p_drop = std::max(st.pressure_relaxation_drop, 0);
-    I.alpha_p = I.alpha_p_drop > 0 ? I.s.stall_pressure_relaxation : 1.0;
+    I.alpha_p_cap = st.pressure_relaxation_cap > 0.0 ? st.pressure_relaxation_cap : 1.0;
+    I.divergence_restarts = std::max(st.divergence_restarts, 0);
+    I.alpha_p = std::min(I.alpha_p_drop > 0 ? I.s.stall_pressure_relaxation : 1.0, I.alpha_p_cap);
   }
   I.compute_gradients();
 }

@@ -262,3 +262,65 @@ TEST(RansRelaxation, BadSettingsAreRefused) {
   s.pressure_stall.window = 0;
   EXPECT_THROW(hr::Solver(g, s), hr::SetupError);
 }
+
+// SIMPLE with velocity relaxation 0.8 on the laminar plate diverges at pressure relaxation 1
+// (iteration 12) and 0.5 (iteration 63) and converges at 0.25 (measured): the pattern of KCS's
+// stern cap at Rn 3.11e6 (docs/grid.md, "The RANS diverges on KCS's grids").
+hr::Settings diverging_at_half() {
+  hr::Settings s = laminar_plate_settings();
+  s.coupling = hr::Coupling::Simple;
+  s.velocity_relaxation = 0.8;
+  return s;
+}
+
+TEST(RansRelaxation, ADivergedRunStartsAgainAtHalfThePressureRelaxation) {
+  const auto g = hr::test::flat_plate({});
+  const hr::Settings s = diverging_at_half();
+  hr::Solver autom(g, s);
+  const auto ra = autom.run(1000);
+  EXPECT_TRUE(ra.converged);
+  EXPECT_EQ(ra.divergence_restarts, 2);
+  EXPECT_EQ(autom.divergence_restarts(), 2);
+  EXPECT_EQ(autom.pressure_relaxation(), 0.25);
+  ASSERT_FALSE(ra.history.empty());
+  EXPECT_EQ(ra.history.front().iteration, 1);  // the last start is from the initial state
+  EXPECT_EQ(static_cast<int>(ra.history.size()), ra.iterations);
+  for (const auto& r : ra.history) ASSERT_EQ(r.pressure_relaxation, 0.25) << r.iteration;
+
+  // The same run as one set to 0.25 from the start, bit for bit.
+  hr::Settings q = s;
+  q.pressure_relaxation = 0.25;
+  hr::Solver quarter(g, q);
+  const auto rq = quarter.run(1000);
+  EXPECT_EQ(ra.iterations, rq.iterations);
+  const auto ua = autom.cell_velocities(), uq = quarter.cell_velocities();
+  for (std::size_t i = 0; i < ua.size(); ++i) ASSERT_EQ(ua[i], uq[i]) << "cell " << i;
+
+  // A restart from its state keeps the lowered relaxation and the count.
+  hr::Solver c(g, s);
+  c.set_state(autom.state());
+  EXPECT_EQ(c.pressure_relaxation(), 0.25);
+  EXPECT_EQ(c.divergence_restarts(), 2);
+}
+
+TEST(RansRelaxation, DivergenceBelowTheLowestRelaxationOrWithASetOneReachesTheCaller) {
+  const auto g = hr::test::flat_plate({});
+  hr::Settings s = diverging_at_half();
+  s.min_pressure_relaxation = 0.5;  // one restart (at 0.5), which diverges too
+  hr::Solver a(g, s);
+  try {
+    (void)a.run(1000);
+    ADD_FAILURE() << "no divergence";
+  } catch (const hr::DivergenceError& e) {
+    EXPECT_NE(std::string(e.what()).find("after 1 restart(s)"), std::string::npos) << e.what();
+    EXPECT_EQ(e.iteration(), 63);
+  }
+  hr::Settings e = diverging_at_half();
+  e.pressure_relaxation = 1.0;  // set: used as given, no restart
+  hr::Solver b(g, e);
+  EXPECT_THROW((void)b.run(1000), hr::DivergenceError);
+  EXPECT_EQ(b.divergence_restarts(), 0);
+  hr::Settings bad = diverging_at_half();
+  bad.min_pressure_relaxation = 0.0;
+  EXPECT_THROW(hr::Solver(g, bad), hr::SetupError);
+}

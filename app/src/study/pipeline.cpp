@@ -482,7 +482,8 @@ TowedResult towed_stage(const StudyConfig& c, const nurbs::HullSurface& hull,
                 {"pressure_relaxation",
                  {{"mode", c.rans.pressure_relaxation ? "set" : "auto"},
                   {"final", state->solver->pressure_relaxation()},
-                  {"dropped_at_iteration", state->solver->pressure_relaxation_drop()}}},
+                  {"dropped_at_iteration", state->solver->pressure_relaxation_drop()},
+                  {"divergence_restarts", state->solver->divergence_restarts()}}},
                 {"history", history_json(history)}};
   if (!converged) out.report["note"] = "not converged within rans.max_iterations";
   out.cfd = state;

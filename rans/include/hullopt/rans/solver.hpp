@@ -76,6 +76,10 @@ struct Settings {
   /// stalls (continuity_stalled with pressure_stall; docs/rans.md, "The fine O-O grid").
   std::optional<double> pressure_relaxation;
   double stall_pressure_relaxation = 0.5;
+  /// Automatic relaxation only: a run() that diverges starts again from where that call began,
+  /// at half the pressure relaxation it diverged with (1 -> 0.5 -> 0.25), as long as that stays
+  /// at or above this; below it the DivergenceError reaches the caller. In (0, 1]; 1: never.
+  double min_pressure_relaxation = 0.25;
   bool bounded_convection = true;  ///< clip the linear-upwind face value between the two cells
   double convection_blend = 1.0;   ///< 0 = first-order upwind … 1 = (bounded) linear upwind
   /// Symmetry faces' tangential momentum term implicit per component instead of a lagged value:
@@ -166,6 +170,10 @@ struct RunReport {
   /// The automatic pressure relaxation dropped at the end of this iteration (0: not, or not in
   /// this call); Solver::pressure_relaxation_drop() gives it for the whole state.
   int pressure_relaxation_drop = 0;
+  /// Times this call started again at half the pressure relaxation after a divergence
+  /// (automatic relaxation, Settings::min_pressure_relaxation); iterations and history are
+  /// those of the last start.
+  int divergence_restarts = 0;
   std::vector<IterationRecord> history;  ///< this call's iterations
 };
 
@@ -184,6 +192,9 @@ struct State {
   /// stall_pressure_relaxation after; one with a set relaxation keeps it.
   double pressure_relaxation = 0.0;
   int pressure_relaxation_drop = 0;
+  /// The automatic relaxation's ceiling after divergence restarts (0: none) and their number.
+  double pressure_relaxation_cap = 0.0;
+  int divergence_restarts = 0;
 };
 
 /// Nominal wake on a polar grid over a disk normal to x: radius rp, hub radius rh, centre (y, z).
@@ -246,6 +257,8 @@ class Solver {
   /// one dropped to Settings::stall_pressure_relaxation (0: it did not; always 0 when set).
   [[nodiscard]] double pressure_relaxation() const;
   [[nodiscard]] int pressure_relaxation_drop() const;
+  /// Restarts at half the pressure relaxation after a divergence since the start of the state.
+  [[nodiscard]] int divergence_restarts() const;
   /// SST only (empty otherwise): k/U0^2, omega L/U0, wall distance of the cell centres / L.
   [[nodiscard]] std::span<const double> turbulent_kinetic_energy() const;
   [[nodiscard]] std::span<const double> specific_dissipation() const;
