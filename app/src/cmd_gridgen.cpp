@@ -22,7 +22,8 @@ namespace hullopt::app {
 namespace {
 
 struct GridOptions {
-  std::string file, out, level = "medium", format, prop, picture, elliptic = "laplace";
+  std::string file, out, level = "medium", format, prop, picture, elliptic = "laplace",
+                         cap_map = "auto";
   std::optional<long> cells;
   int picture_every = 1;
   double yplus = 1.0, reynolds = 3.11e6;
@@ -90,6 +91,11 @@ void add_grid_commands(CLI::App& app) {
                   "Elliptic step of the volume grid: laplace (index-space sweeps off near the "
                   "wall, default) | poisson (Poisson solver with wall control functions)")
       ->check(CLI::IsMember({"laplace", "poisson"}));
+  cmd->add_option("--cap-map", o->cap_map,
+                  "Polar cap layout: auto (as laid out; a harmonic map onto a half-disk only where "
+                  "that grid fails the gate and the mapped one passes, default) | laid-out | "
+                  "harmonic (caps whose waterline closes at the pole)")
+      ->check(CLI::IsMember({"auto", "laid-out", "harmonic"}));
   cmd->add_flag("--report", o->report, "Print the quality report");
   cmd->add_flag("--json", o->json, "With --report: print the report as one JSON object");
   cmd->add_flag("--fv-gate,!--no-fv-gate", o->fv_gate,
@@ -127,6 +133,9 @@ void add_grid_commands(CLI::App& app) {
     s.elliptic =
         o->elliptic == "poisson" ? grid::EllipticMethod::Poisson : grid::EllipticMethod::Laplace;
     s.limits.face_pyramids_in_gate = o->fv_gate;
+    s.cap_map = o->cap_map == "harmonic"   ? grid::CapMap::Harmonic
+                : o->cap_map == "laid-out" ? grid::CapMap::LaidOut
+                                           : grid::CapMap::HarmonicWhereLaidOutFails;
     if (!o->prop.empty()) s.propeller = parse_prop(o->prop);
     grid::HullGrid g;
     try {
@@ -141,9 +150,18 @@ void add_grid_commands(CLI::App& app) {
         j["ni"] = g.grid.ni;
         j["nj"] = g.grid.nj;
         j["nk"] = g.grid.nk;
+        j["bow_cap"] = g.bow_cap_harmonic ? "harmonic" : "laid out";
+        j["stern_cap"] = g.stern_cap_harmonic ? "harmonic" : "laid out";
+        auto rings = [](grid::CapRingSpacing r) {
+          return r == grid::CapRingSpacing::MeanArcLength ? "mean arc length" : "row fractions";
+        };
+        if (g.bow_cap_harmonic) j["bow_cap_rings"] = rings(g.cap_rings.bow);
+        if (g.stern_cap_harmonic) j["stern_cap_rings"] = rings(g.cap_rings.stern);
         std::cout << j.dump(2) << '\n';
       } else {
         print_report(g.report);
+        std::printf("caps: bow %s, stern %s\n", g.bow_cap_harmonic ? "harmonic map" : "as laid out",
+                    g.stern_cap_harmonic ? "harmonic map" : "as laid out");
       }
     }
     if (!o->picture.empty()) {  // before the gate: a failing grid's pictures show where it fails

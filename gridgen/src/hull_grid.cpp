@@ -149,7 +149,8 @@ detail::SurfaceGrid surface_grid(const nurbs::HullSurface& hull,
   if (st.propeller) x_cluster = st.propeller->x;
   return detail::make_surface_grid(hull, projector, st.cells.i + 1, st.cells.j / 2 + 1, x_cluster,
                                    cap_sweeps, true, st.cap_layout, detail::CapRays::Off, true,
-                                   true, st.transom_keel_row == TransomKeelRow::ByArc);
+                                   true, st.transom_keel_row == TransomKeelRow::ByArc,
+                                   st.cap_map == CapMap::Harmonic, st.cap_rings);
 }
 
 HullGrid build_once(const nurbs::HullSurface& hull, const GridSettings& st, int cap_sweeps) {
@@ -651,24 +652,52 @@ HullGrid build_once(const nurbs::HullSurface& hull, const GridSettings& st, int 
                 sg.x_bow_cap / L, sg.x_stern_cap / L);
   out.grid.description = buf;
   out.cap_layout = sg.layout;
+  out.bow_cap_harmonic = sg.bow_cap_harmonic;
+  out.stern_cap_harmonic = sg.stern_cap_harmonic;
+  out.transom = sg.transom;
+  if (sg.bow_cap_harmonic || sg.stern_cap_harmonic) out.cap_rings = st.cap_rings;
   return out;
 }
 
 }  // namespace
 
 HullGrid build_hull_grid_unchecked(const nurbs::HullSurface& hull, const GridSettings& st) {
-  if (st.transom_keel_row != TransomKeelRow::ByArcWhereLaidOutFails)
-    return build_once(hull, st, kCapSweeps);
+  // The grid as laid out first; each alternative a "where laid out fails" mode allows is built
+  // only if that grid fails the gate, and the first that passes is returned (else the laid-out
+  // one, whose report names its failures).
   GridSettings laid_out = st;
-  laid_out.transom_keel_row = TransomKeelRow::LaidOut;
+  if (st.transom_keel_row == TransomKeelRow::ByArcWhereLaidOutFails)
+    laid_out.transom_keel_row = TransomKeelRow::LaidOut;
+  if (st.cap_map == CapMap::HarmonicWhereLaidOutFails) laid_out.cap_map = CapMap::LaidOut;
   HullGrid out = build_once(hull, laid_out, kCapSweeps);
   if (out.report.passed) return out;
   // The evened keel row helps where the keel column over a skeg slot is squeezed (KVLCC2
-  // medium) and hurts elsewhere (KVLCC2 fine), so it is used only where it passes the gate.
-  GridSettings by_arc = st;
-  by_arc.transom_keel_row = TransomKeelRow::ByArc;
-  HullGrid evened = build_once(hull, by_arc, kCapSweeps);
-  return evened.report.passed ? evened : out;
+  // medium) and hurts elsewhere (KVLCC2 fine), so it is used only where it passes the gate;
+  // only a transom stern has one (KCS's grids were built twice for nothing before).
+  if (st.transom_keel_row == TransomKeelRow::ByArcWhereLaidOutFails && out.transom) {
+    GridSettings by_arc = laid_out;
+    by_arc.transom_keel_row = TransomKeelRow::ByArc;
+    HullGrid evened = build_once(hull, by_arc, kCapSweeps);
+    if (evened.report.passed) return evened;
+  }
+  if (st.cap_map == CapMap::HarmonicWhereLaidOutFails) {
+    // Each cap's ring spacing in turn (KCS coarse: row fractions leave the bow's pole line at
+    // an i ratio 4.4 off the wall, mean arc lengths the stern's girth at 6.3; docs/grid.md).
+    GridSettings harmonic = laid_out;
+    harmonic.cap_map = CapMap::Harmonic;
+    using enum CapRingSpacing;
+    for (const CapRings rings :
+         {CapRings{RowFractions, RowFractions}, CapRings{MeanArcLength, RowFractions},
+          CapRings{RowFractions, MeanArcLength}, CapRings{MeanArcLength, MeanArcLength}}) {
+      harmonic.cap_rings = rings;
+      HullGrid mapped = build_once(hull, harmonic, kCapSweeps);
+      if (mapped.report.passed) return mapped;
+      // A hull whose caps the map leaves as laid out (a transom, reflex quads) gains nothing
+      // from another spacing.
+      if (!mapped.bow_cap_harmonic && !mapped.stern_cap_harmonic) break;
+    }
+  }
+  return out;
 }
 
 CapLayout cap_layout(const nurbs::HullSurface& hull, const GridSettings& st) {

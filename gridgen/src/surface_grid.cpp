@@ -5,6 +5,8 @@
 // out by 3D arc length. All points end on the NURBS.
 #include "surface_grid.hpp"
 
+#include "cap_map.hpp"
+
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -588,6 +590,9 @@ constexpr int kTransomImageSweeps = 40;
 // length. KCS medium with 2, 3, 4, 5, 6, 8 rows: 44, 22, 14, 0, 52, 70 non-positive cells
 // (docs/grid.md, "Stern keel row by arc length"): the one value that works here, not a rule.
 constexpr int kSternRingRows = 5;
+// The harmonic bow cap: sub-quads per cap quad side of the mapped mesh, and passes.
+constexpr int kHarmonicCapSubdivisions = 4;
+constexpr int kHarmonicCapPasses = 2;
 }  // namespace
 
 // The middle stations need not be filled yet (one-sided normals at the cap boundary stations).
@@ -643,7 +648,8 @@ SurfaceGrid make_surface_grid(const nurbs::HullSurface& hull, const HullProjecto
                               int ni, int nh, std::optional<double> x_cluster, int cap_sweeps,
                               bool untangle_caps, const std::optional<CapLayout>& layout,
                               CapRays cap_rays, bool perspective_caps, bool stern_keel_by_arc,
-                              bool transom_keel_by_arc) {
+                              bool transom_keel_by_arc, bool harmonic_caps,
+                              CapRings harmonic_rings) {
   const double L = hull.lpp;
   const double tol = 1e-3 * L;  // chaining gap: trimmed multi-patch files leave small seams
   if (ni < 8 || nh < 4)
@@ -1517,6 +1523,7 @@ SurfaceGrid make_surface_grid(const nurbs::HullSurface& hull, const HullProjecto
   // lies aft of both neighbours: the profile turns forward up the sternpost there) to the pole
   // ring, over the pole rings laid out by distance; half the girth rows follow.
   const bool transom = !views[1].waterline.empty();
+  g.transom = transom;
   if (stern_keel_by_arc && !frontal_ok && perspective_caps && views[1].central &&
       (!transom || transom_keel_by_arc)) {
     const int rows = transom ? (nh - 1) / 2 : kSternRingRows;
@@ -1607,6 +1614,35 @@ SurfaceGrid make_surface_grid(const nurbs::HullSurface& hull, const HullProjecto
       if (!traced ||
           (cap_rays != CapRays::Always && tangled_cap_quads(g, nullptr, mask).reflex >= before))
         g.points = points0, g.normals = normals0, hits = hits0, front = front0;
+    }
+  // Harmonic caps (GridSettings::cap_map; by default only where the grid as laid out fails the
+  // gate): a cap whose waterline closes at its pole mapped onto a half-disk and laid out again in
+  // polar coordinates there, in two passes (the second maps the first's cap, whose quads are
+  // closer to even). Each cap is kept only without a reflex cap quad.
+  if (harmonic_caps)
+    for (const bool is_bow : {true, false}) {
+      if (!is_bow && !views[1].waterline.empty()) continue;  // a transom: no pole on the wall
+      const int n = is_bow ? nb : na, mask = is_bow ? 1 : 2;
+      const auto state0 = std::tuple{g.points, g.normals, hits, front};
+      bool mapped = true;
+      for (int pass = 0; pass < kHarmonicCapPasses && mapped; ++pass) {
+        const auto moved = harmonic_cap_layout(g, projector, is_bow, kHarmonicCapSubdivisions,
+                                               is_bow ? harmonic_rings.bow : harmonic_rings.stern);
+        mapped = moved.has_value();
+        if (!mapped) break;
+        for (int q = 1; q < n; ++q)
+          for (int h = 0; h < nh; ++h) {
+            const int i = is_bow ? q : ni - 1 - q;
+            const std::size_t id = static_cast<std::size_t>(i + ni * h);
+            hits[id] = (*moved)[static_cast<std::size_t>((q - 1) + (n - 1) * h)];
+            set(i, h, hits[id]);
+            front[id] = image(views[is_bow ? 0 : 1], hits[id].point);
+          }
+      }
+      if (!mapped || tangled_cap_quads(g, nullptr, mask).reflex > 0)
+        std::tie(g.points, g.normals, hits, front) = state0;
+      else
+        (is_bow ? g.bow_cap_harmonic : g.stern_cap_harmonic) = true;
     }
   // Middle stations. Their end spacing is the geometric mean of the smallest and the largest
   // 3D spacing of the cap's last two stations over the girth, so the i expansion ratio at the

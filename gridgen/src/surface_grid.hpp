@@ -93,7 +93,9 @@ struct SurfaceGrid {
   std::vector<Point3> normals;     ///< unit, out of the hull (poles: along -x / +x)
   int bow_cap = 0, stern_cap = 0;  ///< stations in the polar caps
   double x_bow_cap = 0.0, x_stern_cap = 0.0;
-  CapLayout layout;  ///< the cap cells and lengths used
+  CapLayout layout;                                           ///< the cap cells and lengths used
+  bool bow_cap_harmonic = false, stern_cap_harmonic = false;  ///< laid out by the harmonic map
+  bool transom = false;  ///< the stern cap's waterline ends at a transom (no pole on the wall)
   /// The points as laid out before the stern keel row was evened by arc length (empty where it
   /// was not): the volume grid's global scales (d_min) come from these, so that a local change
   /// of the stern's keel row does not move every line's wall distances (docs/grid.md).
@@ -126,12 +128,16 @@ enum class CapRays {
 /// the rings following their keel points (off only to test that it acts; docs/grid.md).
 /// transom_keel_by_arc: the same for a transom stern's cap (KVLCC2), from the skeg's aft corner;
 /// off by default (GridSettings::transom_keel_by_arc, docs/grid.md "Transom keel row by arc").
+/// harmonic_caps: each cap whose waterline closes at its pole laid out again by a harmonic map onto
+/// a half-disk, kept only without a reflex cap quad (GridSettings::cap_map, docs/grid.md
+/// "Harmonic caps").
 SurfaceGrid make_surface_grid(const nurbs::HullSurface& hull, const HullProjector& projector,
                               int ni, int nh, std::optional<double> x_cluster, int cap_sweeps = 12,
                               bool untangle_caps = true,
                               const std::optional<CapLayout>& layout = std::nullopt,
                               CapRays cap_rays = CapRays::Off, bool perspective_caps = true,
-                              bool stern_keel_by_arc = true, bool transom_keel_by_arc = false);
+                              bool stern_keel_by_arc = true, bool transom_keel_by_arc = false,
+                              bool harmonic_caps = false, CapRings harmonic_rings = {});
 
 struct CapTangle {
   int reflex = 0;  ///< cap quads with a straight or reflex corner in 3D

@@ -1,5 +1,5 @@
 # Grid generator: quality gate, first-cell height, writers, surface grid on the NURBS, pictures.
-hullopt_test(test_gridgen SOURCES test_gridgen.cpp test_svg.cpp LIBS hullopt::gridgen LABELS gridgen)
+hullopt_test(test_gridgen SOURCES test_gridgen.cpp test_svg.cpp test_cap_map.cpp LIBS hullopt::gridgen LABELS gridgen)
 target_include_directories(test_gridgen PRIVATE ${PROJECT_SOURCE_DIR}/gridgen/src)
 # Poisson solver with wall control functions: coaxial-cylinder gap, fixed points.
 hullopt_test(test_grid_elliptic SOURCES test_elliptic.cpp LIBS hullopt::gridgen LABELS gridgen)

@@ -690,3 +690,41 @@ TEST(SharedHullKcs, SelfPropulsionGridUntanglesNextToWallCellsFailingOnlyTheirPy
       g.report.negative_cells, g.report.negative_pyramids, wall, g.report.warped_faces,
       g.report.min_jacobian);
 }
+
+// KCS coarse by the default settings: the laid-out grid fails on the bow cap's keel row (i
+// expansion 13.7, rings bunched and jumping where the profile folds back under the bulb); the
+// harmonic caps pass the whole gate (bow rings by mean arc length, stern by row fractions:
+// docs/grid.md "Harmonic caps"). Fails before the harmonic caps (the default grid did not pass).
+TEST(SharedHullKcs, HarmonicCapsPassTheGateAtCoarse) {
+  const auto path = std::filesystem::path(HULLOPT_SHARED_DIR) / "reference/hulls/kcs/ship_kcs.igs";
+  if (!std::filesystem::exists(path))
+    GTEST_SKIP() << path << " not found: the shared reference hulls are not checked out";
+  const auto hull = ship_frame_hull(path, 0.3418);
+  grid::GridSettings st;
+  st.cells = grid::cell_counts(grid::GridLevel::Coarse);
+  st.cap_map = grid::CapMap::LaidOut;
+  const grid::HullGrid laid = grid::build_hull_grid_unchecked(hull, st);
+  st.cap_map = grid::CapMap::HarmonicWhereLaidOutFails;
+  const grid::HullGrid g = grid::build_hull_grid_unchecked(hull, st);
+  // The keel row's wall edges along i over the bow cap and into the first middle station.
+  auto keel_ratio = [](const grid::HullGrid& h, int stations) {
+    const int j = h.grid.nj / 2;
+    double worst = 1.0;
+    for (int i = 0; i + 2 <= stations; ++i) {
+      const double a = (h.grid.point(i + 1, j, 0) - h.grid.point(i, j, 0)).norm(),
+                   b = (h.grid.point(i + 2, j, 0) - h.grid.point(i + 1, j, 0)).norm();
+      worst = std::max(worst, std::max(a / b, b / a));
+    }
+    return worst;
+  };
+  const int stations = laid.cap_layout.bow_cells + 2;
+  EXPECT_FALSE(laid.report.passed);
+  EXPECT_GT(keel_ratio(laid, stations), 10.0);
+  EXPECT_TRUE(g.report.passed) << (g.report.failures.empty() ? "" : g.report.failures.front());
+  EXPECT_TRUE(g.bow_cap_harmonic);
+  EXPECT_TRUE(g.stern_cap_harmonic);
+  EXPECT_LT(keel_ratio(g, stations), 3.0);
+  EXPECT_EQ(g.report.negative_cells, 0u);
+  EXPECT_EQ(g.report.negative_pyramids, 0u);
+  EXPECT_EQ(g.report.folded_faces, 0u);
+}

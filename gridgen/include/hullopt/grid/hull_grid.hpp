@@ -49,6 +49,23 @@ enum class TransomKeelRow {
   ByArcWhereLaidOutFails,  ///< evened only when the grid as laid out fails the gate and it passes
 };
 
+/// How the polar caps are laid out (GridSettings::cap_map).
+enum class CapMap {
+  LaidOut,                    ///< rings about the view axis (frontal or perspective view)
+  Harmonic,                   ///< by a harmonic map onto a half-disk (tests, diagnosis)
+  HarmonicWhereLaidOutFails,  ///< harmonic only where the grid as laid out fails and it passes
+};
+
+/// How a harmonic cap spaces its rings (the radii of the half-disk) along its girth rows.
+enum class CapRingSpacing {
+  RowFractions,   ///< even mean over the girth rows of each row's fraction of its 3D arc length
+  MeanArcLength,  ///< even mean 3D arc length (the long rows, keel and bulb, weigh more)
+};
+struct CapRings {
+  CapRingSpacing bow = CapRingSpacing::RowFractions, stern = CapRingSpacing::RowFractions;
+  friend bool operator==(const CapRings&, const CapRings&) = default;
+};
+
 struct GridSettings {
   CellCounts cells = cell_counts(GridLevel::Medium);
   /// Unset: each cap's length is the shortest that works on this hull (from a short list) and
@@ -72,6 +89,16 @@ struct GridSettings {
   /// worse (docs/grid.md, "Transom keel row by arc length"), so by default it is tried only when
   /// the grid as laid out fails the gate, and kept only when it passes.
   TransomKeelRow transom_keel_row = TransomKeelRow::ByArcWhereLaidOutFails;
+  /// A cap's rings are rings about the view axis through an inner point, not about the pole on
+  /// the surface; where the profile folds back under a bulb (KCS's bow) they bunch and jump along
+  /// the keel (i expansion 13.7). A harmonic map of the cap onto a half-disk lays it out by
+  /// distance from the pole on the surface (docs/grid.md, "Harmonic caps"); caps whose waterline
+  /// closes at the pole only (not a transom). By default it is tried only when the grid as laid
+  /// out fails the gate, and kept only when it passes.
+  CapMap cap_map = CapMap::HarmonicWhereLaidOutFails;
+  /// With CapMap::Harmonic: the ring spacing of each cap. HarmonicWhereLaidOutFails tries the
+  /// four combinations in turn (row fractions first) and keeps the first grid that passes.
+  CapRings cap_rings;
   QualityLimits limits;
 };
 
@@ -82,7 +109,10 @@ double first_cell_height(double lpp, double yplus, double reynolds);
 struct HullGrid {
   StructuredGrid grid;
   QualityReport report;
-  CapLayout cap_layout;  ///< the layout used
+  CapLayout cap_layout;                                       ///< the layout used
+  bool bow_cap_harmonic = false, stern_cap_harmonic = false;  ///< laid out by the harmonic map
+  CapRings cap_rings;    ///< their ring spacing, where they were
+  bool transom = false;  ///< the stern cap ends at a transom (TransomKeelRow applies)
 };
 
 /// The cap layout generate_hull_grid uses for this hull and settings (builds the surface grid
