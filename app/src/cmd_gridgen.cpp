@@ -23,7 +23,7 @@ namespace {
 
 struct GridOptions {
   std::string file, out, level = "medium", format, prop, picture, elliptic = "laplace",
-                         cap_map = "auto";
+                         cap_map = "auto", cap_rings;
   std::optional<long> cells;
   int picture_every = 1;
   double yplus = 1.0, reynolds = 3.11e6;
@@ -96,6 +96,11 @@ void add_grid_commands(CLI::App& app) {
                   "that grid fails the gate and the mapped one passes, default) | laid-out | "
                   "harmonic (caps whose waterline closes at the pole)")
       ->check(CLI::IsMember({"auto", "laid-out", "harmonic"}));
+  cmd->add_option("--cap-rings", o->cap_rings,
+                  "With --cap-map harmonic: ring spacing of the bow and the stern cap, BOW,STERN "
+                  "each 'fractions' (even mean of the rows' arc-length fractions, default) or "
+                  "'arc' (even mean arc length), e.g. arc,fractions")
+      ->check(CLI::IsMember({"fractions,fractions", "arc,fractions", "fractions,arc", "arc,arc"}));
   cmd->add_flag("--report", o->report, "Print the quality report");
   cmd->add_flag("--json", o->json, "With --report: print the report as one JSON object");
   cmd->add_flag("--fv-gate,!--no-fv-gate", o->fv_gate,
@@ -136,6 +141,17 @@ void add_grid_commands(CLI::App& app) {
     s.cap_map = o->cap_map == "harmonic"   ? grid::CapMap::Harmonic
                 : o->cap_map == "laid-out" ? grid::CapMap::LaidOut
                                            : grid::CapMap::HarmonicWhereLaidOutFails;
+    if (!o->cap_rings.empty()) {
+      if (s.cap_map != grid::CapMap::Harmonic)
+        throw UserError("--cap-rings needs --cap-map harmonic (auto tries every spacing itself)");
+      const auto comma = o->cap_rings.find(',');
+      auto spacing = [](const std::string& w) {
+        return w == "arc" ? grid::CapRingSpacing::MeanArcLength
+                          : grid::CapRingSpacing::RowFractions;
+      };
+      s.cap_rings = {spacing(o->cap_rings.substr(0, comma)),
+                     spacing(o->cap_rings.substr(comma + 1))};
+    }
     if (!o->prop.empty()) s.propeller = parse_prop(o->prop);
     grid::HullGrid g;
     try {
