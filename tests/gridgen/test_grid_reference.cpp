@@ -286,6 +286,9 @@ static void check_perspective_bow_cap(const Reference& ref, grid::GridLevel leve
   EXPECT_GT(moved, 0);
   grid::GridSettings st;
   st.cells = counts;
+  // The caps as laid out, which this test is about (the default maps them where the grid fails:
+  // SharedHullKcs.HarmonicCapsPassTheGateAtCoarse).
+  st.cap_map = grid::CapMap::LaidOut;
   const auto g = grid::build_hull_grid_unchecked(hull, st);
   // The wall layer (k = 0, 1) from the bow pole to one station beyond the cap boundary.
   const auto r = grid::assess_quality(wall_layer(g.grid, sg.bow_cap + 2));
@@ -336,6 +339,9 @@ static void check_kcs_stern_wall_layer(grid::GridLevel level) {
   }
   grid::GridSettings st;
   st.cells = counts;
+  // The caps as laid out, which this test is about (the default maps them where the grid fails:
+  // SharedHullKcs.HarmonicCapsPassTheGateAtCoarse).
+  st.cap_map = grid::CapMap::LaidOut;
   const auto g = grid::build_hull_grid_unchecked(hull, st);
   const auto r = grid::assess_quality(wall_layer(g.grid, g.grid.ni));  // the whole wall layer
   EXPECT_EQ(r.negative_cells, 0u) << (r.failures.empty() ? "" : r.failures.front());
@@ -419,6 +425,9 @@ static void check_kcs_bow_volume(grid::GridLevel level, bool whole_grid) {
   const auto hull = ship_frame_hull(path, 0.3418);
   grid::GridSettings st;
   st.cells = grid::cell_counts(level);
+  // The caps as laid out, which this test is about (the default maps them where the grid fails:
+  // SharedHullKcs.HarmonicCapsPassTheGateAtCoarse).
+  st.cap_map = grid::CapMap::LaidOut;
   const auto g = grid::build_hull_grid_unchecked(hull, st);
   const auto pos = grid::positive_cells(g.grid);
   const auto pyr = grid::pyramid_valid_cells(g.grid);
@@ -587,6 +596,9 @@ static void check_kcs_stern_keel_row(grid::GridLevel level) {
     ASSERT_EQ(sg.scale_points[n], laid.points[n]) << "point " << n;
   grid::GridSettings st;
   st.cells = counts;
+  // The caps as laid out, which this test is about (the default maps them where the grid fails:
+  // SharedHullKcs.HarmonicCapsPassTheGateAtCoarse).
+  st.cap_map = grid::CapMap::LaidOut;
   const auto g = grid::build_hull_grid_unchecked(hull, st);
   const double stern = stern_i_expansion(g.grid, g.grid.ni - 2 - sg.stern_cap);
   EXPECT_EQ(g.report.negative_cells, 0u)
@@ -670,6 +682,9 @@ TEST(SharedHullKcs, SelfPropulsionGridUntanglesNextToWallCellsFailingOnlyTheirPy
   s.cells = grid::cell_counts(grid::GridLevel::Coarse);
   s.reynolds = 1.4e7;
   s.propeller = grid::PropellerDisk{7.1512, -0.2120, 0.25, 0.18};
+  // The caps as laid out, which this test is about (the default maps them where the grid fails:
+  // SharedHullKcs.HarmonicCapsPassTheGateAtCoarse).
+  s.cap_map = grid::CapMap::LaidOut;
   const auto g = grid::build_hull_grid_unchecked(ship_frame_hull(path, 0.3418), s);
   EXPECT_EQ(g.report.negative_cells, 0u);
   EXPECT_EQ(g.report.warped_faces, 0u);
