@@ -123,7 +123,8 @@ std::optional<Location> locate(const std::vector<Point2>& uv,
 std::optional<std::vector<HullProjector::Hit>> harmonic_cap_layout(const SurfaceGrid& g,
                                                                    const HullProjector& projector,
                                                                    bool bow, int subdivisions,
-                                                                   CapRingSpacing spacing) {
+                                                                   CapRingSpacing spacing,
+                                                                   double girth_blend) {
   const int nb = bow ? g.bow_cap : g.stern_cap, nh = g.nh, s = std::max(1, subdivisions);
   // Ring q of the cap (0 the pole), girth row h.
   auto at = [&](int q, int h) -> const Point3& { return g.at(bow ? q : g.ni - 1 - q, h); };
@@ -296,11 +297,54 @@ std::optional<std::vector<HullProjector::Hit>> harmonic_cap_layout(const Surface
     radius[static_cast<std::size_t>(q)] = (k - 1 + f) / samples;
   }
 
+  // Girth points of each ring: at the radii through the boundary station's points (blend 0), or
+  // at the boundary station's girth fractions of the ring's own 3D length (blend 1), or between.
+  // The radii alone crowd the girth next to the pole, where the map stretches unevenly round it
+  // (KCS medium's ring 1: girth edges 0.003 m beside 0.013 m at the stem). The angles stay
+  // monotone along each ring, so the quads stay valid in the disk.
+  std::vector<double> keel_fraction(static_cast<std::size_t>(nh));
+  for (int h = 0; h < nh; ++h)
+    keel_fraction[static_cast<std::size_t>(h)] =
+        (girth[static_cast<std::size_t>(h * s + B)] - 0.5 * girth.back()) / (0.5 * girth.back());
+  std::vector<double> angle(static_cast<std::size_t>(nb * nh));  // angle[q + nb h]
+  for (int q = 1; q < nb; ++q) {
+    const double r = radius[static_cast<std::size_t>(q)];
+    constexpr int steps = 200;
+    std::vector<double> arc(steps + 1, 0.0), th(steps + 1);
+    Point3 prev = Point3::Zero();
+    for (int k = 0; k <= steps; ++k) {
+      const double t = 0.5 * std::numbers::pi * (1.0 - static_cast<double>(k) / steps);
+      th[static_cast<std::size_t>(k)] = t;
+      const auto x = on_mesh(Point2(r * std::cos(t), r * std::sin(t)));
+      if (!x) return std::nullopt;
+      if (k > 0)
+        arc[static_cast<std::size_t>(k)] =
+            arc[static_cast<std::size_t>(k - 1)] + (*x - prev).norm();
+      prev = *x;
+    }
+    for (int h = 0; h < nh; ++h) {
+      const double radial = theta[static_cast<std::size_t>(h)];
+      double even = radial;
+      if (h > 0 && h < nh - 1 && arc.back() > 0) {
+        const double want = keel_fraction[static_cast<std::size_t>(h)] * arc.back();
+        int k = 1;
+        while (k < steps && arc[static_cast<std::size_t>(k)] < want) ++k;
+        const double lo = arc[static_cast<std::size_t>(k - 1)],
+                     hi = arc[static_cast<std::size_t>(k)];
+        const double f = hi > lo ? std::clamp((want - lo) / (hi - lo), 0.0, 1.0) : 0.0;
+        even = th[static_cast<std::size_t>(k - 1)] +
+               f * (th[static_cast<std::size_t>(k)] - th[static_cast<std::size_t>(k - 1)]);
+      }
+      angle[static_cast<std::size_t>(q + nb * h)] = radial + girth_blend * (even - radial);
+    }
+  }
+
   // The new points, put on the hull from the mesh.
   std::vector<HullProjector::Hit> out(static_cast<std::size_t>((nb - 1) * nh));
   for (int q = 1; q < nb; ++q)
     for (int h = 0; h < nh; ++h) {
-      const double r = radius[static_cast<std::size_t>(q)], th = theta[static_cast<std::size_t>(h)];
+      const double r = radius[static_cast<std::size_t>(q)],
+                   th = angle[static_cast<std::size_t>(q + nb * h)];
       int nearest = -1;
       const auto x = on_mesh(Point2(r * std::cos(th), r * std::sin(th)), &nearest);
       if (!x) return std::nullopt;

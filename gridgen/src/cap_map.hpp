@@ -43,13 +43,16 @@ std::optional<Location> locate(const std::vector<Point2>& uv,
 /// girth fractions, the two waterline rows on the diameter at their arc-length fractions, the
 /// pole at the centre. The map is built on the cap's own quads, each cut into subdivisions^2
 /// sub-quads whose points are put on the hull. Girth rows become radii through the boundary
-/// station's points, rings half-circles at radii chosen by `spacing`. The pole and the boundary
+/// station's points (girth_blend 0) or, on each ring, at the station's girth fractions of the
+/// ring's own 3D length (girth_blend 1) or between; rings half-circles at radii chosen by
+/// `spacing`. The pole and the boundary
 /// station stay. Returns the hits of rings 1 .. n - 1 (n the cap's cells, index (q - 1) + (n - 1)
 /// h), or empty when the map is not one-to-one or a point cannot be put on the hull near its place.
 /// Its waterline must close at the pole (a transom's does not).
 std::optional<std::vector<HullProjector::Hit>> harmonic_cap_layout(const SurfaceGrid& g,
                                                                    const HullProjector& projector,
                                                                    bool bow, int subdivisions,
-                                                                   CapRingSpacing spacing);
+                                                                   CapRingSpacing spacing,
+                                                                   double girth_blend);
 
 }  // namespace hullopt::grid::detail

@@ -593,6 +593,9 @@ constexpr int kSternRingRows = 5;
 // The harmonic bow cap: sub-quads per cap quad side of the mapped mesh, and passes.
 constexpr int kHarmonicCapSubdivisions = 4;
 constexpr int kHarmonicCapPasses = 2;
+// Share of each ring's girth points moved from the radii to even girth fractions, in the order
+// tried.
+constexpr std::array<double, 3> kHarmonicGirthBlends{1.0, 0.5, 0.0};
 }  // namespace
 
 // The middle stations need not be filled yet (one-sided normals at the cap boundary stations).
@@ -1618,31 +1621,44 @@ SurfaceGrid make_surface_grid(const nurbs::HullSurface& hull, const HullProjecto
   // Harmonic caps (GridSettings::cap_map; by default only where the grid as laid out fails the
   // gate): a cap whose waterline closes at its pole mapped onto a half-disk and laid out again in
   // polar coordinates there, in two passes (the second maps the first's cap, whose quads are
-  // closer to even). Each cap is kept only without a reflex cap quad.
+  // closer to even). Each ring's girth points at the boundary station's girth fractions of the
+  // ring, or half way from the radii to them, or on the radii: the first without a reflex cap
+  // quad is kept (KCS medium's bow: one reflex quad with the full evening, none half way), else
+  // the cap as laid out. The volume grid's global scales come from the rings as laid out
+  // (scale_points), so that one cap's map does not move the other cap's volume grid.
+  std::vector<Point3> before_harmonic;
   if (harmonic_caps)
     for (const bool is_bow : {true, false}) {
       if (!is_bow && !views[1].waterline.empty()) continue;  // a transom: no pole on the wall
       const int n = is_bow ? nb : na, mask = is_bow ? 1 : 2;
       const auto state0 = std::tuple{g.points, g.normals, hits, front};
-      bool mapped = true;
-      for (int pass = 0; pass < kHarmonicCapPasses && mapped; ++pass) {
-        const auto moved = harmonic_cap_layout(g, projector, is_bow, kHarmonicCapSubdivisions,
-                                               is_bow ? harmonic_rings.bow : harmonic_rings.stern);
-        mapped = moved.has_value();
-        if (!mapped) break;
-        for (int q = 1; q < n; ++q)
-          for (int h = 0; h < nh; ++h) {
-            const int i = is_bow ? q : ni - 1 - q;
-            const std::size_t id = static_cast<std::size_t>(i + ni * h);
-            hits[id] = (*moved)[static_cast<std::size_t>((q - 1) + (n - 1) * h)];
-            set(i, h, hits[id]);
-            front[id] = image(views[is_bow ? 0 : 1], hits[id].point);
-          }
-      }
-      if (!mapped || tangled_cap_quads(g, nullptr, mask).reflex > 0)
+      bool kept = false;
+      for (const double blend : kHarmonicGirthBlends) {
+        bool mapped = true;
+        for (int pass = 0; pass < kHarmonicCapPasses && mapped; ++pass) {
+          const auto moved =
+              harmonic_cap_layout(g, projector, is_bow, kHarmonicCapSubdivisions,
+                                  is_bow ? harmonic_rings.bow : harmonic_rings.stern, blend);
+          mapped = moved.has_value();
+          if (!mapped) break;
+          for (int q = 1; q < n; ++q)
+            for (int h = 0; h < nh; ++h) {
+              const int i = is_bow ? q : ni - 1 - q;
+              const std::size_t id = static_cast<std::size_t>(i + ni * h);
+              hits[id] = (*moved)[static_cast<std::size_t>((q - 1) + (n - 1) * h)];
+              set(i, h, hits[id]);
+              front[id] = image(views[is_bow ? 0 : 1], hits[id].point);
+            }
+        }
+        if (mapped && tangled_cap_quads(g, nullptr, mask).reflex == 0) {
+          kept = true;
+          break;
+        }
         std::tie(g.points, g.normals, hits, front) = state0;
-      else
-        (is_bow ? g.bow_cap_harmonic : g.stern_cap_harmonic) = true;
+      }
+      if (!kept) continue;
+      if (before_harmonic.empty()) before_harmonic = std::get<0>(state0);
+      (is_bow ? g.bow_cap_harmonic : g.stern_cap_harmonic) = true;
     }
   // Middle stations. Their end spacing is the geometric mean of the smallest and the largest
   // 3D spacing of the cap's last two stations over the girth, so the i expansion ratio at the
@@ -1718,8 +1734,17 @@ SurfaceGrid make_surface_grid(const nurbs::HullSurface& hull, const HullProjecto
       g.normals[static_cast<std::size_t>(i + ni * h)] =
           vote < 0 ? -gn[static_cast<std::size_t>(i + ni * h)]
                    : gn[static_cast<std::size_t>(i + ni * h)];
-  if (!keel_laid_out.empty()) {
+  if (!keel_laid_out.empty() || !before_harmonic.empty()) {
     g.scale_points = g.points;
+    // The rings the harmonic maps moved, as laid out.
+    for (int h = 0; h < nh && !before_harmonic.empty(); ++h) {
+      for (int q = 1; g.bow_cap_harmonic && q < nb; ++q)
+        g.scale_points[static_cast<std::size_t>(q + ni * h)] =
+            before_harmonic[static_cast<std::size_t>(q + ni * h)];
+      for (int q = 1; g.stern_cap_harmonic && q < na; ++q)
+        g.scale_points[static_cast<std::size_t>(ni - 1 - q + ni * h)] =
+            before_harmonic[static_cast<std::size_t>(ni - 1 - q + ni * h)];
+    }
     for (const auto& [id, p] : keel_laid_out) g.scale_points[id] = p;
   }
   return g;

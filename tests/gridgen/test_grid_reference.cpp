@@ -708,8 +708,8 @@ TEST(SharedHullKcs, SelfPropulsionGridUntanglesNextToWallCellsFailingOnlyTheirPy
 
 // KCS coarse by the default settings: the laid-out grid fails on the bow cap's keel row (i
 // expansion 13.7, rings bunched and jumping where the profile folds back under the bulb); the
-// harmonic caps pass the whole gate (bow rings by mean arc length, stern by row fractions:
-// docs/grid.md "Harmonic caps"). Fails before the harmonic caps (the default grid did not pass).
+// harmonic caps pass the whole gate (docs/grid.md "Harmonic caps"). Fails before the harmonic
+// caps (the default grid did not pass).
 TEST(SharedHullKcs, HarmonicCapsPassTheGateAtCoarse) {
   const auto path = std::filesystem::path(HULLOPT_SHARED_DIR) / "reference/hulls/kcs/ship_kcs.igs";
   if (!std::filesystem::exists(path))
