@@ -742,4 +742,27 @@ TEST(SharedHullKcs, HarmonicCapsPassTheGateAtCoarse) {
   EXPECT_EQ(g.report.negative_cells, 0u);
   EXPECT_EQ(g.report.negative_pyramids, 0u);
   EXPECT_EQ(g.report.folded_faces, 0u);
+  // Each bow ring's girth points at the boundary station's girth fractions (measured here along
+  // the wall grid's chords, keel to starboard waterline): within 0.004 mapped, up to 0.19 laid
+  // out (docs/grid.md, "Harmonic caps", step 5).
+  auto girth_mismatch = [](const grid::HullGrid& h, int rings) {
+    const int keel = h.grid.nj / 2;
+    auto fractions = [&](int i) {
+      std::vector<double> f{0.0};
+      for (int j = keel + 1; j < h.grid.nj; ++j)
+        f.push_back(f.back() + (h.grid.point(i, j, 0) - h.grid.point(i, j - 1, 0)).norm());
+      for (double& x : f) x /= f.back();
+      return f;
+    };
+    const auto boundary = fractions(rings);
+    double worst = 0.0;
+    for (int i = 1; i < rings; ++i) {
+      const auto f = fractions(i);
+      for (std::size_t m = 0; m < f.size(); ++m)
+        worst = std::max(worst, std::abs(f[m] - boundary[m]));
+    }
+    return worst;
+  };
+  EXPECT_LT(girth_mismatch(g, g.cap_layout.bow_cells), 0.02);
+  EXPECT_GT(girth_mismatch(laid, laid.cap_layout.bow_cells), 0.05);
 }
