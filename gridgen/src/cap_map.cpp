@@ -1,5 +1,5 @@
-// Harmonic (Tutte) maps of a triangulated disk onto a convex domain, and the bow cap laid out by
-// one (docs/grid.md, "Harmonic bow cap").
+// Harmonic (Tutte) maps of a triangulated disk onto a convex domain, and a polar cap laid out by
+// one (docs/grid.md, "Harmonic caps").
 
 #include "cap_map.hpp"
 

@@ -1,6 +1,6 @@
 #pragma once
 // Internal: a polar cap laid out by a harmonic (Tutte) map onto a half-disk (docs/grid.md,
-// "Harmonic bow cap").
+// "Harmonic caps").
 
 #include <array>
 #include <optional>

@@ -681,8 +681,8 @@ HullGrid build_hull_grid_unchecked(const nurbs::HullSurface& hull, const GridSet
     if (evened.report.passed) return evened;
   }
   if (st.cap_map == CapMap::HarmonicWhereLaidOutFails) {
-    // Each cap's ring spacing in turn (KCS coarse: row fractions leave the bow's pole line at
-    // an i ratio 4.4 off the wall, mean arc lengths the stern's girth at 6.3; docs/grid.md).
+    // Each cap's ring spacing in turn: which one passes depends on the hull and the level (KCS's
+    // self-propulsion grid: mean arc length at the stern; docs/grid.md, "Harmonic caps").
     GridSettings harmonic = laid_out;
     harmonic.cap_map = CapMap::Harmonic;
     using enum CapRingSpacing;

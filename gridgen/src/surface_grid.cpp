@@ -590,7 +590,7 @@ constexpr int kTransomImageSweeps = 40;
 // length. KCS medium with 2, 3, 4, 5, 6, 8 rows: 44, 22, 14, 0, 52, 70 non-positive cells
 // (docs/grid.md, "Stern keel row by arc length"): the one value that works here, not a rule.
 constexpr int kSternRingRows = 5;
-// The harmonic bow cap: sub-quads per cap quad side of the mapped mesh, and passes.
+// The harmonic caps: sub-quads per cap quad side of the mapped mesh, and passes.
 constexpr int kHarmonicCapSubdivisions = 4;
 constexpr int kHarmonicCapPasses = 2;
 // Share of each ring's girth points moved from the radii to even girth fractions, in the order
@@ -1629,7 +1629,7 @@ SurfaceGrid make_surface_grid(const nurbs::HullSurface& hull, const HullProjecto
   std::vector<Point3> before_harmonic;
   if (harmonic_caps)
     for (const bool is_bow : {true, false}) {
-      if (!is_bow && !views[1].waterline.empty()) continue;  // a transom: no pole on the wall
+      if (!is_bow && transom) continue;  // no pole on the wall
       const int n = is_bow ? nb : na, mask = is_bow ? 1 : 2;
       const auto state0 = std::tuple{g.points, g.normals, hits, front};
       bool kept = false;
