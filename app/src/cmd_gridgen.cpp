@@ -173,11 +173,14 @@ void add_grid_commands(CLI::App& app) {
         };
         if (g.bow_cap_harmonic) j["bow_cap_rings"] = rings(g.cap_rings.bow);
         if (g.stern_cap_harmonic) j["stern_cap_rings"] = rings(g.cap_rings.stern);
+        j["expansion_relaxed"] = g.expansion_relaxed;
         std::cout << j.dump(2) << '\n';
       } else {
         print_report(g.report);
         std::printf("caps: bow %s, stern %s\n", g.bow_cap_harmonic ? "harmonic map" : "as laid out",
                     g.stern_cap_harmonic ? "harmonic map" : "as laid out");
+        if (g.expansion_relaxed)
+          std::printf("off-wall expansion ratios evened out (the grid passes only with them)\n");
       }
     }
     if (!o->picture.empty()) {  // before the gate: a failing grid's pictures show where it fails

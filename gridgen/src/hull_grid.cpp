@@ -659,26 +659,53 @@ HullGrid build_once(const nurbs::HullSurface& hull, const GridSettings& st, int 
   return out;
 }
 
+// Expansion ratios over the limit off the wall (marched lines converging into a concave corner
+// beside a long wall edge: KCS medium's stern post, 0.12 m between 0.05 and 0.04 m edges, where
+// the short edge shrinks to 0.022 m 30 layers out): the lines evened out locally. Kept only when
+// the grid then passes the gate.
+bool relaxed_passes(HullGrid& candidate, const QualityLimits& limits) {
+  if (candidate.report.passed ||
+      !(candidate.report.max_expansion_ratio > limits.max_expansion_ratio))
+    return false;
+  StructuredGrid g = candidate.grid;
+  detail::relax_expansion_off_wall(g, (g.nj - 1) / 2 + 1, limits);
+  QualityReport r = assess_quality(g, limits);
+  if (!r.passed) return false;
+  r.max_first_layer_factor = candidate.report.max_first_layer_factor;
+  r.thickened_wall_points = candidate.report.thickened_wall_points;
+  r.propeller_disk_cells = candidate.report.propeller_disk_cells;
+  candidate.grid = std::move(g);
+  candidate.report = std::move(r);
+  candidate.expansion_relaxed = true;
+  return true;
+}
+
 }  // namespace
 
 HullGrid build_hull_grid_unchecked(const nurbs::HullSurface& hull, const GridSettings& st) {
   // The grid as laid out first; each alternative a "where laid out fails" mode allows is built
-  // only if that grid fails the gate, and the first that passes is returned (else the laid-out
-  // one, whose report names its failures).
+  // only if that grid fails the gate, and the first that passes is returned. If none does, the
+  // off-wall expansion relaxation is tried on each in the same order (a last resort: on KVLCC2
+  // medium it would pass the laid-out grid, whose cells are worse than the evened keel row's),
+  // else the laid-out one is returned, whose report names its failures.
+  std::vector<HullGrid> failed;
   GridSettings laid_out = st;
   if (st.transom_keel_row == TransomKeelRow::ByArcWhereLaidOutFails)
     laid_out.transom_keel_row = TransomKeelRow::LaidOut;
   if (st.cap_map == CapMap::HarmonicWhereLaidOutFails) laid_out.cap_map = CapMap::LaidOut;
   HullGrid out = build_once(hull, laid_out, kCapSweeps);
   if (out.report.passed) return out;
+  const bool transom = out.transom;
+  failed.push_back(std::move(out));
   // The evened keel row helps where the keel column over a skeg slot is squeezed (KVLCC2
   // medium) and hurts elsewhere (KVLCC2 fine), so it is used only where it passes the gate;
   // only a transom stern has one (KCS's grids were built twice for nothing before).
-  if (st.transom_keel_row == TransomKeelRow::ByArcWhereLaidOutFails && out.transom) {
+  if (st.transom_keel_row == TransomKeelRow::ByArcWhereLaidOutFails && transom) {
     GridSettings by_arc = laid_out;
     by_arc.transom_keel_row = TransomKeelRow::ByArc;
     HullGrid evened = build_once(hull, by_arc, kCapSweeps);
     if (evened.report.passed) return evened;
+    failed.push_back(std::move(evened));
   }
   if (st.cap_map == CapMap::HarmonicWhereLaidOutFails) {
     // Each cap's ring spacing in turn: which one passes depends on the hull and the level (KCS's
@@ -694,10 +721,14 @@ HullGrid build_hull_grid_unchecked(const nurbs::HullSurface& hull, const GridSet
       if (mapped.report.passed) return mapped;
       // A hull whose caps the map leaves as laid out (a transom, reflex quads) gains nothing
       // from another spacing.
-      if (!mapped.bow_cap_harmonic && !mapped.stern_cap_harmonic) break;
+      const bool none_mapped = !mapped.bow_cap_harmonic && !mapped.stern_cap_harmonic;
+      if (!none_mapped) failed.push_back(std::move(mapped));
+      if (none_mapped) break;
     }
   }
-  return out;
+  for (HullGrid& candidate : failed)
+    if (relaxed_passes(candidate, st.limits)) return std::move(candidate);
+  return std::move(failed.front());
 }
 
 CapLayout cap_layout(const nurbs::HullSurface& hull, const GridSettings& st) {

@@ -24,6 +24,10 @@ constexpr double kUntangleExpansion = 0.75;  // moves keep expansion ratios belo
 // A point whose faces' smallest fan-triangle cos reaches this (60 deg warp) stays; the gate
 // fails a face at cos <= 0 (folded over itself).
 constexpr double kUnfoldTarget = 0.5;
+// Off-wall expansion relaxation (relax_expansion_off_wall).
+constexpr double kRelaxTarget = 0.95;  // a ratio at or below this x the limit stays
+constexpr double kRelaxStep = 0.25;    // share of the way to the neighbours' midpoint per move
+constexpr int kRelaxSweeps = 200;
 
 // Corner measures of cell (i, j, k), relative to the grid's handedness, accumulated into q (the
 // smallest scaled corner Jacobian, as the gate measures it: degenerate polar corners skipped)
@@ -290,6 +294,110 @@ int untangle_off_wall(StructuredGrid& g, int nh, const QualityLimits& limits) {
   }
   g = std::move(best_grid);
   return best.total();
+}
+
+// Off-wall expansion relaxation: where two neighbouring edges of a grid line differ by more than
+// the target ratio at a point above the first layer, that point moves a share of the way towards
+// the midpoint of its two neighbours on the line, sweep after sweep, until every such ratio is
+// down to the target. Each move is the least that evens the line out, so the displacement fades
+// with the excess (along k the band of failing points ends where the ratio falls to the target,
+// without a step). A move is not made if it would lower the smallest corner Jacobian of the
+// point's cells below min(what it was, kUntangleTarget), or raise a ratio through the point in
+// another direction above max(what it was, the target). Keel points stay in y = 0, waterline
+// points in z = 0, port is the mirror of starboard; wall, first-layer, polar and outer points
+// stay put. Returns the points moved.
+int relax_expansion_off_wall(StructuredGrid& g, int nh, const QualityLimits& limits) {
+  const int ni = g.ni, nj = g.nj, nk = g.nk;
+  const int hand = handedness(g);
+  const double tiny = 1e-12 * std::max(1.0, g.lpp);
+  const double target = kRelaxTarget * limits.max_expansion_ratio;
+  auto ratio_at = [&](int i, int j, int k, int d, double* l1 = nullptr, double* l2 = nullptr) {
+    const int di = d == 0, dj = d == 1, dk = d == 2;
+    if (i - di < 0 || i + di >= ni || j - dj < 0 || j + dj >= nj || k - dk < 0 || k + dk >= nk)
+      return 1.0;
+    const Point3& p = g.point(i, j, k);
+    const double a = (p - g.point(i - di, j - dj, k - dk)).norm(),
+                 b = (g.point(i + di, j + dj, k + dk) - p).norm();
+    if (l1) *l1 = a;
+    if (l2) *l2 = b;
+    if (a < tiny || b < tiny) return 1.0;
+    return std::max(a / b, b / a);
+  };
+  // The largest ratio through the point over the lines other than d, and over the two
+  // neighbouring triples of line d (which the move changes too).
+  auto others = [&](int i, int j, int k, int d) {
+    double e = 1.0;
+    for (int o = 0; o < 3; ++o)
+      if (o != d) e = std::max(e, ratio_at(i, j, k, o));
+    const int di = d == 0, dj = d == 1, dk = d == 2;
+    for (int s = -1; s <= 1; s += 2) {
+      const int ii = i + s * di, jj = j + s * dj, kk = k + s * dk;
+      if (ii >= 0 && ii < ni && jj >= 0 && jj < nj && kk >= 0 && kk < nk)
+        e = std::max(e, ratio_at(ii, jj, kk, d));
+    }
+    // The same for the lines through the neighbours across d (their edges to the point move).
+    for (int o = 0; o < 3; ++o) {
+      if (o == d) continue;
+      const int oi = o == 0, oj = o == 1, ok = o == 2;
+      for (int s = -1; s <= 1; s += 2) {
+        const int ii = i + s * oi, jj = j + s * oj, kk = k + s * ok;
+        if (ii >= 0 && ii < ni && jj >= 0 && jj < nj && kk >= 0 && kk < nk)
+          e = std::max(e, ratio_at(ii, jj, kk, o));
+      }
+    }
+    return e;
+  };
+  auto min_jacobian = [&](int i, int j, int k) {
+    double q = 1.0, u = 0.0;
+    for (int ck = k - 1; ck <= k; ++ck)
+      for (int cj = j - 1; cj <= j; ++cj)
+        for (int ci = i - 1; ci <= i; ++ci)
+          if (ci >= 0 && cj >= 0 && ck >= 0 && ci + 1 < ni && cj + 1 < nj && ck + 1 < nk)
+            corner_measures(g, ci, cj, ck, hand, tiny, 1.0, q, u);
+    return q;
+  };
+  int moved = 0;
+  for (int sweep = 0; sweep < kRelaxSweeps; ++sweep) {
+    int moves = 0;
+    for (int k = 2; k + 1 < nk; ++k)
+      for (int j = nh - 1; j < nj; ++j)
+        for (int i = 1; i + 1 < ni; ++i)
+          for (int d = 0; d < 3; ++d) {
+            if (d == 1 && j == nj - 1) continue;  // the waterline row ends the girth line
+            double l1 = 0.0, l2 = 0.0;
+            if (!(ratio_at(i, j, k, d, &l1, &l2) > target)) continue;
+            const int di = d == 0, dj = d == 1, dk = d == 2;
+            Point3& p = g.point(i, j, k);
+            Point3& mirror = g.point(i, nj - 1 - j, k);
+            const Point3 p0 = p;
+            const Point3 mid =
+                0.5 * (g.point(i - di, j - dj, k - dk) + g.point(i + di, j + dj, k + dk));
+            // The share of the way to the midpoint that brings the ratio to just under the
+            // target (the long edge shrinks and the short one grows by about share (l - s) / 2).
+            const double l = std::max(l1, l2), sh = std::min(l1, l2), aim = 0.99 * target;
+            const double share =
+                std::min(kRelaxStep, 2.0 * (l - aim * sh) / ((1.0 + aim) * (l - sh)));
+            Point3 t = p0 + share * (mid - p0);
+            if (j == nh - 1) t.y() = 0.0;
+            if (j == nj - 1) t.z() = 0.0;
+            if (t.z() > 0.0) continue;
+            const double q0 = min_jacobian(i, j, k), e0 = others(i, j, k, d);
+            auto set = [&](const Point3& v) {
+              p = v;
+              if (&mirror != &p) mirror = Point3(v.x(), -v.y(), v.z());
+            };
+            set(t);
+            if (min_jacobian(i, j, k) < std::min(q0, kUntangleTarget) ||
+                others(i, j, k, d) > std::max(e0, target)) {
+              set(p0);
+              continue;
+            }
+            ++moves;
+          }
+    moved += moves;
+    if (moves == 0) break;
+  }
+  return moved;
 }
 
 }  // namespace hullopt::grid::detail

@@ -20,4 +20,12 @@ namespace hullopt::grid::detail {
 /// still folded over themselves.
 int untangle_off_wall(StructuredGrid& grid, int nh, const QualityLimits& limits);
 
+/// Evens out grid lines whose neighbouring edges differ by more than the expansion limit, above
+/// the first layer of an O-O grid laid out as for untangle_off_wall: each point where a ratio
+/// exceeds 0.95 x the limit moves towards the midpoint of its two neighbours on that line, a
+/// little per sweep, until the ratio is down to it, never lowering its cells' corner Jacobians
+/// below min(what they were, 0.3) nor raising another ratio through it above max(what it was,
+/// the target). Wall, first-layer, polar and outer points stay put. Returns the points moved.
+int relax_expansion_off_wall(StructuredGrid& grid, int nh, const QualityLimits& limits);
+
 }  // namespace hullopt::grid::detail

@@ -766,3 +766,32 @@ TEST(SharedHullKcs, HarmonicCapsPassTheGateAtCoarse) {
   EXPECT_LT(girth_mismatch(g, g.cap_layout.bow_cells), 0.02);
   EXPECT_GT(girth_mismatch(laid, laid.cap_layout.bow_cells), 0.05);
 }
+
+// KCS medium with harmonic caps at (row fractions, mean arc length): the marched keel lines off
+// the stern post (a 0.12 m wall edge between 0.05 and 0.04 m ones) converge into the concave
+// corner above it, and the i expansion there grows from 3.4 at the wall to 5.67 thirty layers
+// out. The off-wall relaxation evens those lines out, and the grid passes the whole gate (it
+// failed on that ratio alone before; docs/grid.md, "Off-wall expansion relaxation").
+TEST(SharedHullKcs, OffWallExpansionRelaxationPassesTheHarmonicGridAtMedium) {
+  const auto path = std::filesystem::path(HULLOPT_SHARED_DIR) / "reference/hulls/kcs/ship_kcs.igs";
+  if (!std::filesystem::exists(path))
+    GTEST_SKIP() << path << " not found: the shared reference hulls are not checked out";
+  const auto hull = ship_frame_hull(path, 0.3418);
+  grid::GridSettings st;
+  st.cells = grid::cell_counts(grid::GridLevel::Medium);
+  st.cap_map = grid::CapMap::Harmonic;
+  st.cap_rings = {grid::CapRingSpacing::RowFractions, grid::CapRingSpacing::MeanArcLength};
+  const grid::HullGrid g = grid::build_hull_grid_unchecked(hull, st);
+  EXPECT_TRUE(g.bow_cap_harmonic);
+  EXPECT_TRUE(g.stern_cap_harmonic);
+  EXPECT_TRUE(g.expansion_relaxed);
+  EXPECT_TRUE(g.report.passed) << (g.report.failures.empty() ? "" : g.report.failures.front());
+  EXPECT_LE(g.report.max_expansion_ratio, 4.0);
+  EXPECT_EQ(g.report.negative_cells, 0u);
+  EXPECT_EQ(g.report.negative_pyramids, 0u);
+  EXPECT_EQ(g.report.warped_faces, 0u);
+  std::printf(
+      "KCS medium, harmonic (fractions, arc), relaxed: max expansion %.3f at %s, min "
+      "Jacobian %.4f\n",
+      g.report.max_expansion_ratio, g.report.max_expansion_at.c_str(), g.report.min_jacobian);
+}

@@ -302,6 +302,36 @@ TEST(VolumeRepair, UntanglesAFoldOffTheWallAndLeavesValidGridsAlone) {
   EXPECT_EQ(wall.points, before);
 }
 
+// Off-wall expansion relaxation: a point of the keel row and its girth neighbours pushed along i
+// over k = 2 .. 6 (edges 0.215 and 0.035 m beside the even 0.125 m: ratio 6.1) is evened out to
+// the target (0.95 x the limit of 4) without moving the wall, the first layer or anything beyond
+// the pushed lines' neighbours, keeping the keel in y = 0, port the mirror of starboard and every
+// cell positive; a grid within the limit is left as it is.
+TEST(VolumeRepair, RelaxesAnOffWallExpansionOverTheLimitAndLeavesEvenGridsAlone) {
+  grid::StructuredGrid g = mirror_block(13);
+  const int nh = 5;
+  grid::StructuredGrid even = g;
+  EXPECT_EQ(grid::detail::relax_expansion_off_wall(even, nh, {}), 0);
+  EXPECT_EQ(even.points, g.points);
+  const auto original = g.points;
+  for (int k = 2; k <= 6; ++k)
+    for (int j = 3; j <= 5; ++j) g.point(6, j, k).x() += (k == 2 || k == 6 ? 0.045 : 0.09);
+  const auto before = grid::assess_quality(g);
+  ASSERT_GT(before.max_expansion_ratio, 6.0);
+  ASSERT_EQ(before.negative_cells, 0u);
+  EXPECT_GT(grid::detail::relax_expansion_off_wall(g, nh, {}), 0);
+  const auto r = grid::assess_quality(g);
+  EXPECT_LE(r.max_expansion_ratio, 0.95 * 4.0 + 1e-12) << r.max_expansion_at;
+  EXPECT_EQ(r.negative_cells, 0u);
+  EXPECT_GT(r.min_jacobian, 0.0);
+  EXPECT_TRUE(r.passed) << (r.failures.empty() ? "" : r.failures.front());
+  expect_mirrored_and_kept(g, original, [](int i, int j, int k) {
+    return k <= 1 || k == 7 || std::abs(i - 6) > 1 || std::abs(j - 4) > 2;
+  });
+  for (int k = 0; k < g.nk; ++k)
+    for (int i = 0; i < g.ni; ++i) EXPECT_EQ(g.point(i, nh - 1, k).y(), 0.0);
+}
+
 // An inverted wall-layer cell at one end of the block must not stop the untangling of a fold at
 // the other end (the whole grid used to be skipped: KCS's bow columns then depended on a wall
 // cell at the stern).
