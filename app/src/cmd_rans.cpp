@@ -29,6 +29,7 @@ struct RansOptions {
   double wake_y = 0.0, wake_z = std::numeric_limits<double>::quiet_NaN();
   double wake_radius = 0.0, wake_hub = 0.2;
   double pressure_relaxation = std::numeric_limits<double>::quiet_NaN();  // NaN: automatic
+  double velocity_relaxation = rans::Settings{}.velocity_relaxation;
   int freeze_eddy_viscosity = 0;
   double sst_tu = 0.01, sst_viscosity_ratio = 10.0;
   bool implicit_symmetry = false, lagged_symmetry = false;  // neither: the model's default
@@ -61,6 +62,11 @@ void run_rans(const RansOptions& o) {
   if (!auto_relaxation && !(o.pressure_relaxation > 0.0 && o.pressure_relaxation <= 1.0))
     throw UserError(
         "--pressure-relaxation must be in (0, 1]; leave it out for the automatic choice");
+  if (!(o.velocity_relaxation > 0.0 && o.velocity_relaxation < 1.0))
+    throw UserError(
+        "--velocity-relaxation must be in (0, 1) (default 0.8; lower it where a run "
+        "diverges)");
+  s.velocity_relaxation = o.velocity_relaxation;
   if (o.freeze_eddy_viscosity < 0)
     throw UserError("--freeze-eddy-viscosity must be >= 0 (0 = never freeze)");
   if (!(o.sst_tu > 0.0 && o.sst_tu <= 0.2))
@@ -183,6 +189,7 @@ void run_rans(const RansOptions& o) {
   j["wall_time_s"] = wall;
   j["threads"] = o.threads;
   j["implicit_symmetry"] = solver->settings().implicit_symmetry.value_or(false);
+  j["velocity_relaxation"] = solver->settings().velocity_relaxation;
   // "auto" (1, dropping once when continuity stalls) or the value given; the value in use at the
   // end and the iteration it dropped after (0: never).
   j["pressure_relaxation"] = {{"mode", auto_relaxation ? "auto" : "set"},
@@ -248,6 +255,9 @@ void add_rans_commands(CLI::App& app) {
   cmd->add_option("--pressure-relaxation", opts->pressure_relaxation,
                   "SIMPLEC pressure relaxation in (0, 1], used as given (default: automatic, 1 "
                   "until the continuity residual stalls, then 0.5; docs/rans.md)");
+  cmd->add_option("--velocity-relaxation", opts->velocity_relaxation,
+                  "momentum under-relaxation in (0, 1) (default 0.8): lower it where a run "
+                  "diverges at the automatic pressure relaxation's floor");
   cmd->add_option(
       "--freeze-eddy-viscosity", opts->freeze_eddy_viscosity,
       "stop updating the eddy viscosity (Baldwin-Lomax, or SST's k and omega) from this "

@@ -84,6 +84,19 @@ TEST(RansCli, PlateRunWritesTheResults) {
     const auto jset = nlohmann::json::parse(jp);
     EXPECT_EQ(jset["pressure_relaxation"]["mode"].get<std::string>(), "set");
     EXPECT_EQ(jset["pressure_relaxation"]["final"].get<double>(), 0.7);
+    EXPECT_EQ(jset["velocity_relaxation"].get<double>(), 0.8);  // the default, recorded
+  }
+  // --velocity-relaxation reaches the solver and is recorded.
+  ASSERT_EQ(run_cli((dir / "plate.vts").string() +
+                        " --rn 1e5 --model laminar --iterations 30 --threads 1 "
+                        "--velocity-relaxation 0.6 -o " +
+                        (dir / "vrel").string(),
+                    &out),
+            0)
+      << out;
+  {
+    std::ifstream jp(dir / "vrel" / "forces.json");
+    EXPECT_EQ(nlohmann::json::parse(jp)["velocity_relaxation"].get<double>(), 0.6);
   }
 
   // --implicit-symmetry iterates the symmetry faces differently, to the same discrete solution.
@@ -141,6 +154,13 @@ TEST(RansCli, BadInputExitsTwoAndWritesNothing) {
             2)
       << out;
   EXPECT_NE(out.find("--pressure-relaxation"), std::string::npos) << out;
+  EXPECT_EQ(run_cli((dir / "plate.vts").string() + " --velocity-relaxation 1 -o " +
+                        (dir / "o6v").string(),
+                    &out),
+            2)
+      << out;
+  EXPECT_NE(out.find("--velocity-relaxation"), std::string::npos) << out;
+  EXPECT_FALSE(std::filesystem::exists(dir / "o6v" / "forces.json"));
   EXPECT_EQ(
       run_cli((dir / "plate.vts").string() + " --model sst --sst-tu 0 -o " + (dir / "o7").string(),
               &out),
