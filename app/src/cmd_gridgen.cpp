@@ -27,7 +27,7 @@ struct GridOptions {
   std::optional<long> cells;
   int picture_every = 1;
   double yplus = 1.0, reynolds = 3.11e6;
-  bool report = false, json = false, fv_gate = true;
+  bool report = false, json = false, fv_gate = true, expansion_relaxation = true;
 };
 
 grid::PropellerDisk parse_prop(const std::string& text) {
@@ -103,6 +103,9 @@ void add_grid_commands(CLI::App& app) {
       ->check(CLI::IsMember({"fractions,fractions", "arc,fractions", "fractions,arc", "arc,arc"}));
   cmd->add_flag("--report", o->report, "Print the quality report");
   cmd->add_flag("--json", o->json, "With --report: print the report as one JSON object");
+  cmd->add_flag("--expansion-relaxation,!--no-expansion-relaxation", o->expansion_relaxation,
+                "Where no candidate grid passes and one fails on its expansion ratio alone, even "
+                "out its off-wall lines and keep it if it then passes (default on; docs/grid.md)");
   cmd->add_flag("--fv-gate,!--no-fv-gate", o->fv_gate,
                 "Make the finite-volume check (OpenFOAM's face pyramids) part of the gate "
                 "(default; --no-fv-gate leaves it out)");
@@ -138,6 +141,7 @@ void add_grid_commands(CLI::App& app) {
     s.elliptic =
         o->elliptic == "poisson" ? grid::EllipticMethod::Poisson : grid::EllipticMethod::Laplace;
     s.limits.face_pyramids_in_gate = o->fv_gate;
+    s.expansion_relaxation = o->expansion_relaxation;
     s.cap_map = o->cap_map == "harmonic"   ? grid::CapMap::Harmonic
                 : o->cap_map == "laid-out" ? grid::CapMap::LaidOut
                                            : grid::CapMap::HarmonicWhereLaidOutFails;

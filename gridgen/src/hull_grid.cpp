@@ -664,8 +664,13 @@ HullGrid build_once(const nurbs::HullSurface& hull, const GridSettings& st, int 
 // the short edge shrinks to 0.022 m 30 layers out): the lines evened out locally. Kept only when
 // the grid then passes the gate.
 bool relaxed_passes(HullGrid& candidate, const QualityLimits& limits) {
-  if (candidate.report.passed ||
-      !(candidate.report.max_expansion_ratio > limits.max_expansion_ratio))
+  // Tried only on a grid that fails on its expansion ratio alone: the relaxation cannot cure a
+  // cell, a face or a wall angle, so on a grid failing those it would only cost time.
+  const QualityReport& was = candidate.report;
+  if (was.passed || !(was.max_expansion_ratio > limits.max_expansion_ratio) ||
+      was.negative_cells > 0 || was.folded_faces > 0 || was.warped_faces > 0 ||
+      (!was.fv_passed && limits.face_pyramids_in_gate) ||
+      was.max_wall_angle_deg > limits.max_wall_angle_deg)
     return false;
   StructuredGrid g = candidate.grid;
   detail::relax_expansion_off_wall(g, (g.nj - 1) / 2 + 1, limits);
@@ -726,8 +731,9 @@ HullGrid build_hull_grid_unchecked(const nurbs::HullSurface& hull, const GridSet
       if (none_mapped) break;
     }
   }
-  for (HullGrid& candidate : failed)
-    if (relaxed_passes(candidate, st.limits)) return std::move(candidate);
+  if (st.expansion_relaxation)
+    for (HullGrid& candidate : failed)
+      if (relaxed_passes(candidate, st.limits)) return std::move(candidate);
   return std::move(failed.front());
 }
 

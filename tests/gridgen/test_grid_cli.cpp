@@ -42,8 +42,20 @@ TEST(GridCli, ReportJsonParsesAndTheGridIsWritten) {
     EXPECT_TRUE(j.contains(key)) << key;
   EXPECT_TRUE(j["passed"].get<bool>());
   EXPECT_GT(j["min_jacobian"].get<double>(), 0.0);
+  EXPECT_FALSE(j["expansion_relaxed"].get<bool>());  // it passes as marched
   EXPECT_TRUE(std::filesystem::exists(file));
+  // The relaxation switched off: the same grid (the parent never needs it).
+  const auto off = std::filesystem::temp_directory_path() / "hullopt_cli_grid_norelax.vts";
+  ASSERT_EQ(
+      run("grid " + tanker + " --level coarse --no-expansion-relaxation -o " + off.string()).status,
+      0);
+  auto bytes = [](const std::filesystem::path& p) {
+    std::ifstream in(p, std::ios::binary);
+    return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  };
+  EXPECT_EQ(bytes(off), bytes(file));
   std::filesystem::remove(file);
+  std::filesystem::remove(off);
 }
 
 TEST(GridCli, BadInputExitsTwo) {

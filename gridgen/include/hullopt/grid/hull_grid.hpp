@@ -99,6 +99,10 @@ struct GridSettings {
   /// With CapMap::Harmonic: the ring spacing of each cap. HarmonicWhereLaidOutFails tries the
   /// four combinations in turn (row fractions first) and keeps the first grid that passes.
   CapRings cap_rings;
+  /// When no candidate grid passes the gate and one fails on its expansion ratio alone, even out
+  /// its off-wall lines (docs/grid.md, "Off-wall expansion relaxation") and keep it if it then
+  /// passes. Off: the candidates as built (to see what the marching gives).
+  bool expansion_relaxation = true;
   QualityLimits limits;
 };
 
