@@ -673,7 +673,7 @@ bool relaxed_passes(HullGrid& candidate, const QualityLimits& limits) {
       was.max_wall_angle_deg > limits.max_wall_angle_deg)
     return false;
   StructuredGrid g = candidate.grid;
-  detail::relax_expansion_off_wall(g, (g.nj - 1) / 2 + 1, limits);
+  if (detail::relax_expansion_off_wall(g, (g.nj - 1) / 2 + 1, limits) <= 0) return false;
   QualityReport r = assess_quality(g, limits);
   if (!r.passed) return false;
   r.max_first_layer_factor = candidate.report.max_first_layer_factor;

@@ -356,6 +356,16 @@ int relax_expansion_off_wall(StructuredGrid& g, int nh, const QualityLimits& lim
             corner_measures(g, ci, cj, ck, hand, tiny, 1.0, q, u);
     return q;
   };
+  // A ratio over the limit at a point that stays put (wall, first layer, poles, outer
+  // boundary) cannot be cured by moving the others: nothing is moved (KCS medium's laid-out bow
+  // keel, 13.6 at k = 0, cost 17 s of sweeps for nothing).
+  for (int k = 0; k < nk; ++k)
+    for (int j = 0; j < nj; ++j)
+      for (int i = 0; i < ni; ++i) {
+        if (k >= 2 && k + 1 < nk && i > 0 && i + 1 < ni) continue;
+        for (int d = 0; d < 3; ++d)
+          if (ratio_at(i, j, k, d) > limits.max_expansion_ratio) return -1;
+      }
   int moved = 0;
   for (int sweep = 0; sweep < kRelaxSweeps; ++sweep) {
     int moves = 0;

@@ -25,7 +25,8 @@ int untangle_off_wall(StructuredGrid& grid, int nh, const QualityLimits& limits)
 /// exceeds 0.95 x the limit moves towards the midpoint of its two neighbours on that line, a
 /// little per sweep, until the ratio is down to it, never lowering its cells' corner Jacobians
 /// below min(what they were, 0.3) nor raising another ratio through it above max(what it was,
-/// the target). Wall, first-layer, polar and outer points stay put. Returns the points moved.
+/// the target). Wall, first-layer, polar and outer points stay put. Returns the points moved, or
+/// -1 (nothing moved) when a ratio over the limit sits at a point that stays put.
 int relax_expansion_off_wall(StructuredGrid& grid, int nh, const QualityLimits& limits);
 
 }  // namespace hullopt::grid::detail

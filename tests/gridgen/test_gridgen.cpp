@@ -330,6 +330,13 @@ TEST(VolumeRepair, RelaxesAnOffWallExpansionOverTheLimitAndLeavesEvenGridsAlone)
   });
   for (int k = 0; k < g.nk; ++k)
     for (int i = 0; i < g.ni; ++i) EXPECT_EQ(g.point(i, nh - 1, k).y(), 0.0);
+  // A ratio over the limit in the first layer (k = 1) stays: nothing is moved at all.
+  grid::StructuredGrid wall = even;
+  for (int j = 3; j <= 5; ++j) wall.point(6, j, 1).x() += 0.09;
+  for (int j = 3; j <= 5; ++j) wall.point(6, j, 4).x() += 0.09;
+  const auto before_wall = wall.points;
+  EXPECT_EQ(grid::detail::relax_expansion_off_wall(wall, nh, {}), -1);
+  EXPECT_EQ(wall.points, before_wall);
 }
 
 // An inverted wall-layer cell at one end of the block must not stop the untangling of a fold at
