@@ -358,7 +358,7 @@ int relax_expansion_off_wall(StructuredGrid& g, int nh, const QualityLimits& lim
   };
   // A ratio over the limit at a point that stays put (wall, first layer, poles, outer
   // boundary) cannot be cured by moving the others: nothing is moved (KCS medium's laid-out bow
-  // keel, 13.6 at k = 0, cost 17 s of sweeps for nothing).
+  // keel, 13.6 at k = 0: 13 s of sweeps for nothing on its two candidates).
   for (int k = 0; k < nk; ++k)
     for (int j = 0; j < nj; ++j)
       for (int i = 0; i < ni; ++i) {
