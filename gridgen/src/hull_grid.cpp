@@ -153,6 +153,25 @@ detail::SurfaceGrid surface_grid(const nurbs::HullSurface& hull,
                                    st.cap_map == CapMap::Harmonic, st.cap_rings);
 }
 
+// Cells whose centroid (corner average) lies in the propeller disk: within 0.1 D of its plane,
+// between the hub and the tip.
+std::size_t disk_cells(const StructuredGrid& g, const PropellerDisk& pd) {
+  std::size_t n = 0;
+  for (int k = 0; k + 1 < g.nk; ++k)
+    for (int j = 0; j + 1 < g.nj; ++j)
+      for (int i = 0; i + 1 < g.ni; ++i) {
+        Point3 c = Point3::Zero();
+        for (int dk = 0; dk < 2; ++dk)
+          for (int dj = 0; dj < 2; ++dj)
+            for (int di = 0; di < 2; ++di) c += g.point(i + di, j + dj, k + dk);
+        c /= 8.0;
+        const double r = std::hypot(c.y(), c.z() - pd.z);
+        if (std::abs(c.x() - pd.x) < 0.1 * pd.diameter && r < 0.5 * pd.diameter && r > 0.5 * pd.hub)
+          ++n;
+      }
+  return n;
+}
+
 HullGrid build_once(const nurbs::HullSurface& hull, const GridSettings& st, int cap_sweeps) {
   check_input(hull, st);
   const double L = hull.lpp;
@@ -626,24 +645,7 @@ HullGrid build_once(const nurbs::HullSurface& hull, const GridSettings& st, int 
       const int h = j >= nh - 1 ? j - (nh - 1) : (nh - 1) - j;
       if (thicken[static_cast<std::size_t>(i + ni * h)] > 1.0) ++out.report.thickened_wall_points;
     }
-  if (st.propeller) {
-    const auto& pd = *st.propeller;
-    std::size_t n = 0;
-    for (int k = 0; k + 1 < nk; ++k)
-      for (int j = 0; j + 1 < nj; ++j)
-        for (int i = 0; i + 1 < ni; ++i) {
-          Point3 c = Point3::Zero();
-          for (int dk = 0; dk < 2; ++dk)
-            for (int dj = 0; dj < 2; ++dj)
-              for (int di = 0; di < 2; ++di) c += out.grid.point(i + di, j + dj, k + dk);
-          c /= 8.0;
-          const double r = std::hypot(c.y(), c.z() - pd.z);
-          if (std::abs(c.x() - pd.x) < 0.1 * pd.diameter && r < 0.5 * pd.diameter &&
-              r > 0.5 * pd.hub)
-            ++n;
-        }
-    out.report.propeller_disk_cells = n;
-  }
+  if (st.propeller) out.report.propeller_disk_cells = disk_cells(out.grid, *st.propeller);
   char buf[256];
   std::snprintf(buf, sizeof buf,
                 "hullopt O-O grid of %s: %dx%dx%d cells, y+ %.3g at Rn %.4g (y1 = %.4g m), caps at "
@@ -663,22 +665,25 @@ HullGrid build_once(const nurbs::HullSurface& hull, const GridSettings& st, int 
 // beside a long wall edge: KCS medium's stern post, 0.12 m between 0.05 and 0.04 m edges, where
 // the short edge shrinks to 0.022 m 30 layers out): the lines evened out locally. Kept only when
 // the grid then passes the gate.
-bool relaxed_passes(HullGrid& candidate, const QualityLimits& limits) {
-  // Tried only on a grid that fails on its expansion ratio alone: the relaxation cannot cure a
-  // cell, a face or a wall angle, so on a grid failing those it would only cost time.
-  const QualityReport& was = candidate.report;
-  if (was.passed || !(was.max_expansion_ratio > limits.max_expansion_ratio) ||
-      was.negative_cells > 0 || was.folded_faces > 0 || was.warped_faces > 0 ||
-      (!was.fv_passed && limits.face_pyramids_in_gate) ||
-      was.max_wall_angle_deg > limits.max_wall_angle_deg)
-    return false;
+// Tried only on a grid that fails on its expansion ratio alone: the relaxation cannot cure a
+// cell, a face or a wall angle, so on a grid failing those it would only cost time.
+bool relaxable(const QualityReport& r, const QualityLimits& limits) {
+  return !r.passed && r.max_expansion_ratio > limits.max_expansion_ratio && r.negative_cells == 0 &&
+         r.folded_faces == 0 && r.warped_faces == 0 &&
+         (r.fv_passed || !limits.face_pyramids_in_gate) &&
+         r.max_wall_angle_deg <= limits.max_wall_angle_deg;
+}
+
+bool relaxed_passes(HullGrid& candidate, const GridSettings& st) {
   StructuredGrid g = candidate.grid;
-  if (detail::relax_expansion_off_wall(g, (g.nj - 1) / 2 + 1, limits) <= 0) return false;
-  QualityReport r = assess_quality(g, limits);
+  if (detail::relax_expansion_off_wall(g, (g.nj - 1) / 2 + 1, st.limits) <= 0) return false;
+  QualityReport r = assess_quality(g, st.limits);
   if (!r.passed) return false;
+  // Wall and first-layer points stay put, so the thickening figures stand; the disk's cells are
+  // counted again (their centroids may have moved).
   r.max_first_layer_factor = candidate.report.max_first_layer_factor;
   r.thickened_wall_points = candidate.report.thickened_wall_points;
-  r.propeller_disk_cells = candidate.report.propeller_disk_cells;
+  if (st.propeller) r.propeller_disk_cells = disk_cells(g, *st.propeller);
   candidate.grid = std::move(g);
   candidate.report = std::move(r);
   candidate.expansion_relaxed = true;
@@ -692,8 +697,12 @@ HullGrid build_hull_grid_unchecked(const nurbs::HullSurface& hull, const GridSet
   // only if that grid fails the gate, and the first that passes is returned. If none does, the
   // off-wall expansion relaxation is tried on each in the same order (a last resort: on KVLCC2
   // medium it would pass the laid-out grid, whose cells are worse than the evened keel row's),
-  // else the laid-out one is returned, whose report names its failures.
+  // else the laid-out one is returned, whose report names its failures. Kept for the
+  // relaxation: the failed candidates that fail on their expansion ratio alone, in order.
   std::vector<HullGrid> failed;
+  auto keep = [&](HullGrid&& g) {
+    if (st.expansion_relaxation && relaxable(g.report, st.limits)) failed.push_back(std::move(g));
+  };
   GridSettings laid_out = st;
   if (st.transom_keel_row == TransomKeelRow::ByArcWhereLaidOutFails)
     laid_out.transom_keel_row = TransomKeelRow::LaidOut;
@@ -701,7 +710,7 @@ HullGrid build_hull_grid_unchecked(const nurbs::HullSurface& hull, const GridSet
   HullGrid out = build_once(hull, laid_out, kCapSweeps);
   if (out.report.passed) return out;
   const bool transom = out.transom;
-  failed.push_back(std::move(out));
+  if (st.expansion_relaxation && relaxable(out.report, st.limits)) failed.push_back(out);
   // The evened keel row helps where the keel column over a skeg slot is squeezed (KVLCC2
   // medium) and hurts elsewhere (KVLCC2 fine), so it is used only where it passes the gate;
   // only a transom stern has one (KCS's grids were built twice for nothing before).
@@ -710,7 +719,7 @@ HullGrid build_hull_grid_unchecked(const nurbs::HullSurface& hull, const GridSet
     by_arc.transom_keel_row = TransomKeelRow::ByArc;
     HullGrid evened = build_once(hull, by_arc, kCapSweeps);
     if (evened.report.passed) return evened;
-    failed.push_back(std::move(evened));
+    keep(std::move(evened));
   }
   if (st.cap_map == CapMap::HarmonicWhereLaidOutFails) {
     // Each cap's ring spacing in turn: which one passes depends on the hull and the level (KCS's
@@ -726,15 +735,13 @@ HullGrid build_hull_grid_unchecked(const nurbs::HullSurface& hull, const GridSet
       if (mapped.report.passed) return mapped;
       // A hull whose caps the map leaves as laid out (a transom, reflex quads) gains nothing
       // from another spacing.
-      const bool none_mapped = !mapped.bow_cap_harmonic && !mapped.stern_cap_harmonic;
-      if (!none_mapped) failed.push_back(std::move(mapped));
-      if (none_mapped) break;
+      if (!mapped.bow_cap_harmonic && !mapped.stern_cap_harmonic) break;
+      keep(std::move(mapped));
     }
   }
-  if (st.expansion_relaxation)
-    for (HullGrid& candidate : failed)
-      if (relaxed_passes(candidate, st.limits)) return std::move(candidate);
-  return std::move(failed.front());
+  for (HullGrid& candidate : failed)
+    if (relaxed_passes(candidate, st)) return std::move(candidate);
+  return out;
 }
 
 CapLayout cap_layout(const nurbs::HullSurface& hull, const GridSettings& st) {

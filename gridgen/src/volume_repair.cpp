@@ -7,6 +7,7 @@
 
 #include <Eigen/Geometry>
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 
@@ -302,10 +303,11 @@ int untangle_off_wall(StructuredGrid& g, int nh, const QualityLimits& limits) {
 // down to the target. Each move is the least that evens the line out, so the displacement fades
 // with the excess (along k the band of failing points ends where the ratio falls to the target,
 // without a step). A move is not made if it would lower the smallest corner Jacobian of the
-// point's cells below min(what it was, kUntangleTarget), or raise a ratio through the point in
-// another direction above max(what it was, the target). Keel points stay in y = 0, waterline
-// points in z = 0, port is the mirror of starboard; wall, first-layer, polar and outer points
-// stay put. Returns the points moved.
+// point's cells below min(what it was, kUntangleTarget), or raise any other ratio it changes
+// (through the point along the other lines, at its neighbours) above max(what that one was, the
+// target). Keel points stay in y = 0, waterline points in z = 0, port is the mirror of
+// starboard; wall, first-layer, polar and outer points stay put. Returns the moves made (a point
+// may move in several sweeps), or -1 (see below).
 int relax_expansion_off_wall(StructuredGrid& g, int nh, const QualityLimits& limits) {
   const int ni = g.ni, nj = g.nj, nk = g.nk;
   const int hand = handedness(g);
@@ -323,27 +325,30 @@ int relax_expansion_off_wall(StructuredGrid& g, int nh, const QualityLimits& lim
     if (a < tiny || b < tiny) return 1.0;
     return std::max(a / b, b / a);
   };
-  // The largest ratio through the point over the lines other than d, and over the two
-  // neighbouring triples of line d (which the move changes too).
+  // The ratios a move of the point along line d changes besides the one it cures: through the
+  // point along the other two lines, at its two neighbours on line d, and at its four
+  // neighbours across d along their lines to it (1 where a triple leaves the grid).
   auto others = [&](int i, int j, int k, int d) {
-    double e = 1.0;
+    std::array<double, 8> e{};
+    std::size_t n = 0;
     for (int o = 0; o < 3; ++o)
-      if (o != d) e = std::max(e, ratio_at(i, j, k, o));
+      if (o != d) e[n++] = ratio_at(i, j, k, o);
+    for (int o = 0; o < 3; ++o) {
+      const int oi = o == 0, oj = o == 1, ok = o == 2;
+      if (o == d) continue;
+      for (int s = -1; s <= 1; s += 2) {
+        const int ii = i + s * oi, jj = j + s * oj, kk = k + s * ok;
+        e[n++] = ii >= 0 && ii < ni && jj >= 0 && jj < nj && kk >= 0 && kk < nk
+                     ? ratio_at(ii, jj, kk, o)
+                     : 1.0;
+      }
+    }
     const int di = d == 0, dj = d == 1, dk = d == 2;
     for (int s = -1; s <= 1; s += 2) {
       const int ii = i + s * di, jj = j + s * dj, kk = k + s * dk;
-      if (ii >= 0 && ii < ni && jj >= 0 && jj < nj && kk >= 0 && kk < nk)
-        e = std::max(e, ratio_at(ii, jj, kk, d));
-    }
-    // The same for the lines through the neighbours across d (their edges to the point move).
-    for (int o = 0; o < 3; ++o) {
-      if (o == d) continue;
-      const int oi = o == 0, oj = o == 1, ok = o == 2;
-      for (int s = -1; s <= 1; s += 2) {
-        const int ii = i + s * oi, jj = j + s * oj, kk = k + s * ok;
-        if (ii >= 0 && ii < ni && jj >= 0 && jj < nj && kk >= 0 && kk < nk)
-          e = std::max(e, ratio_at(ii, jj, kk, o));
-      }
+      e[n++] = ii >= 0 && ii < ni && jj >= 0 && jj < nj && kk >= 0 && kk < nk
+                   ? ratio_at(ii, jj, kk, d)
+                   : 1.0;
     }
     return e;
   };
@@ -391,14 +396,18 @@ int relax_expansion_off_wall(StructuredGrid& g, int nh, const QualityLimits& lim
             if (j == nh - 1) t.y() = 0.0;
             if (j == nj - 1) t.z() = 0.0;
             if (t.z() > 0.0) continue;
-            const double q0 = min_jacobian(i, j, k), e0 = others(i, j, k, d);
+            const double q0 = min_jacobian(i, j, k);
+            const std::array<double, 8> e0 = others(i, j, k, d);
             auto set = [&](const Point3& v) {
               p = v;
               if (&mirror != &p) mirror = Point3(v.x(), -v.y(), v.z());
             };
             set(t);
-            if (min_jacobian(i, j, k) < std::min(q0, kUntangleTarget) ||
-                others(i, j, k, d) > std::max(e0, target)) {
+            const std::array<double, 8> e1 = others(i, j, k, d);
+            bool raised = false;
+            for (std::size_t m = 0; m < e1.size(); ++m)
+              raised = raised || e1[m] > std::max(e0[m], target);
+            if (raised || min_jacobian(i, j, k) < std::min(q0, kUntangleTarget)) {
               set(p0);
               continue;
             }

@@ -20,13 +20,13 @@ namespace hullopt::grid::detail {
 /// still folded over themselves.
 int untangle_off_wall(StructuredGrid& grid, int nh, const QualityLimits& limits);
 
-/// Evens out grid lines whose neighbouring edges differ by more than the expansion limit, above
-/// the first layer of an O-O grid laid out as for untangle_off_wall: each point where a ratio
-/// exceeds 0.95 x the limit moves towards the midpoint of its two neighbours on that line, a
+/// Evens out grid lines whose neighbouring edges differ by more than 0.95 x the expansion limit,
+/// above the first layer of an O-O grid laid out as for untangle_off_wall: each point where a
+/// ratio exceeds that target moves towards the midpoint of its two neighbours on that line, a
 /// little per sweep, until the ratio is down to it, never lowering its cells' corner Jacobians
-/// below min(what they were, 0.3) nor raising another ratio through it above max(what it was,
-/// the target). Wall, first-layer, polar and outer points stay put. Returns the points moved, or
-/// -1 (nothing moved) when a ratio over the limit sits at a point that stays put.
+/// below min(what they were, 0.3) nor raising any other ratio it changes above max(what that one
+/// was, the target). Wall, first-layer, polar and outer points stay put. Returns the moves made,
+/// or -1 (nothing moved) when a ratio over the limit sits at a point that stays put.
 int relax_expansion_off_wall(StructuredGrid& grid, int nh, const QualityLimits& limits);
 
 }  // namespace hullopt::grid::detail

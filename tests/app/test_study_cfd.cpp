@@ -73,6 +73,8 @@ TEST(StudyCfd, ParentHullReachesItsSelfPropulsionPointOnTheCoarseGrid) {
   const json grid = read_json(dir / "grid.json");
   EXPECT_TRUE(grid.at("passed").get<bool>());
   EXPECT_GT(grid.at("propeller_disk_cells").get<int>(), 0);
+  EXPECT_FALSE(grid.at("expansion_relaxed").get<bool>());  // the parents pass as marched
+  EXPECT_FALSE(grid.at("bow_cap_harmonic").get<bool>());
   const json tow = read_json(dir / "forces.json");
   EXPECT_TRUE(tow.at("converged").get<bool>())
       << "towed RANS stopped at " << tow.at("iterations").get<int>();

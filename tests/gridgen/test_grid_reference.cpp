@@ -660,6 +660,8 @@ TEST(SharedHullKvlcc2, TransomKeelRowByArcLengthBringsTheMediumExpansionUnderThe
   st.transom_keel_row = grid::TransomKeelRow::ByArcWhereLaidOutFails;
   const auto chosen = grid::build_hull_grid_unchecked(hull, st);
   EXPECT_TRUE(chosen.grid.points == on.grid.points);
+  EXPECT_FALSE(on.expansion_relaxed);      // the evened row passes as marched ...
+  EXPECT_FALSE(chosen.expansion_relaxed);  // ... and is preferred to the relaxed laid-out row
   std::printf(
       "KVLCC2 medium, transom keel row by arc off / on: max expansion %.3f (%s) / %.3f (%s); "
       "non-positive cells %zu / %zu; failing face pyramids %zu / %zu; folded faces %zu / %zu; "
@@ -787,6 +789,15 @@ TEST(SharedHullKcs, OffWallExpansionRelaxationPassesTheHarmonicGridAtMedium) {
   EXPECT_TRUE(g.bow_cap_harmonic);
   EXPECT_TRUE(g.stern_cap_harmonic);
   EXPECT_TRUE(g.expansion_relaxed);
+  // Without it, the same candidate as marched: failing on that ratio alone.
+  st.expansion_relaxation = false;
+  const grid::HullGrid marched = grid::build_hull_grid_unchecked(hull, st);
+  EXPECT_FALSE(marched.expansion_relaxed);
+  EXPECT_FALSE(marched.report.passed);
+  EXPECT_GT(marched.report.max_expansion_ratio, 5.0);
+  EXPECT_EQ(marched.report.negative_cells, 0u);
+  EXPECT_EQ(marched.report.warped_faces, 0u);
+  EXPECT_GE(g.report.min_jacobian, marched.report.min_jacobian);  // never lowered
   EXPECT_TRUE(g.report.passed) << (g.report.failures.empty() ? "" : g.report.failures.front());
   EXPECT_LE(g.report.max_expansion_ratio, 4.0);
   EXPECT_EQ(g.report.negative_cells, 0u);

@@ -413,6 +413,10 @@ TowedResult towed_stage(const StudyConfig& c, const nurbs::HullSurface& hull,
                             {"bow_length", hg.cap_layout.bow_length},
                             {"stern_length", hg.cap_layout.stern_length},
                             {"prescribed", gs.cap_layout.has_value()}};
+    // How the grid was made where the plain layout failed (docs/grid.md).
+    report["bow_cap_harmonic"] = hg.bow_cap_harmonic;
+    report["stern_cap_harmonic"] = hg.stern_cap_harmonic;
+    report["expansion_relaxed"] = hg.expansion_relaxed;
     write_file_atomic(folder / "grid.json", report.dump(2));
     state->grid = std::move(hg.grid);
   } catch (

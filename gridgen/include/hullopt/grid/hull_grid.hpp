@@ -117,8 +117,9 @@ struct HullGrid {
   bool bow_cap_harmonic = false, stern_cap_harmonic = false;  ///< laid out by the harmonic map
   CapRings cap_rings;    ///< their ring spacing, where they were
   bool transom = false;  ///< the stern cap ends at a transom (TransomKeelRow applies)
-  /// Passes only after the off-wall expansion relaxation evened out lines whose neighbouring
-  /// edges differed by more than the limit (docs/grid.md, "Off-wall expansion relaxation").
+  /// Passes only after the off-wall expansion relaxation evened out the lines whose neighbouring
+  /// edges differed by more than 0.95 x the limit (docs/grid.md, "Off-wall expansion
+  /// relaxation").
   bool expansion_relaxed = false;
 };
 
