@@ -709,12 +709,11 @@ HullGrid build_hull_grid_unchecked(const nurbs::HullSurface& hull, const GridSet
   if (st.cap_map == CapMap::HarmonicWhereLaidOutFails) laid_out.cap_map = CapMap::LaidOut;
   HullGrid out = build_once(hull, laid_out, kCapSweeps);
   if (out.report.passed) return out;
-  const bool transom = out.transom;
   if (st.expansion_relaxation && relaxable(out.report, st.limits)) failed.push_back(out);
   // The evened keel row helps where the keel column over a skeg slot is squeezed (KVLCC2
   // medium) and hurts elsewhere (KVLCC2 fine), so it is used only where it passes the gate;
   // only a transom stern has one (KCS's grids were built twice for nothing before).
-  if (st.transom_keel_row == TransomKeelRow::ByArcWhereLaidOutFails && transom) {
+  if (st.transom_keel_row == TransomKeelRow::ByArcWhereLaidOutFails && out.transom) {
     GridSettings by_arc = laid_out;
     by_arc.transom_keel_row = TransomKeelRow::ByArc;
     HullGrid evened = build_once(hull, by_arc, kCapSweeps);

@@ -313,10 +313,13 @@ int relax_expansion_off_wall(StructuredGrid& g, int nh, const QualityLimits& lim
   const int hand = handedness(g);
   const double tiny = 1e-12 * std::max(1.0, g.lpp);
   const double target = kRelaxTarget * limits.max_expansion_ratio;
+  auto inside = [&](int i, int j, int k) {
+    return i >= 0 && i < ni && j >= 0 && j < nj && k >= 0 && k < nk;
+  };
+  // 1 where the triple leaves the grid or has a degenerate edge.
   auto ratio_at = [&](int i, int j, int k, int d, double* l1 = nullptr, double* l2 = nullptr) {
     const int di = d == 0, dj = d == 1, dk = d == 2;
-    if (i - di < 0 || i + di >= ni || j - dj < 0 || j + dj >= nj || k - dk < 0 || k + dk >= nk)
-      return 1.0;
+    if (!inside(i - di, j - dj, k - dk) || !inside(i + di, j + dj, k + dk)) return 1.0;
     const Point3& p = g.point(i, j, k);
     const double a = (p - g.point(i - di, j - dj, k - dk)).norm(),
                  b = (g.point(i + di, j + dj, k + dk) - p).norm();
@@ -331,25 +334,16 @@ int relax_expansion_off_wall(StructuredGrid& g, int nh, const QualityLimits& lim
   auto others = [&](int i, int j, int k, int d) {
     std::array<double, 8> e{};
     std::size_t n = 0;
-    for (int o = 0; o < 3; ++o)
-      if (o != d) e[n++] = ratio_at(i, j, k, o);
+    auto neighbour = [&](int o, int s, int line) {  // the ratio along `line` at i + s e_o
+      const int ii = i + s * (o == 0), jj = j + s * (o == 1), kk = k + s * (o == 2);
+      e[n++] = inside(ii, jj, kk) ? ratio_at(ii, jj, kk, line) : 1.0;
+    };
     for (int o = 0; o < 3; ++o) {
-      const int oi = o == 0, oj = o == 1, ok = o == 2;
       if (o == d) continue;
-      for (int s = -1; s <= 1; s += 2) {
-        const int ii = i + s * oi, jj = j + s * oj, kk = k + s * ok;
-        e[n++] = ii >= 0 && ii < ni && jj >= 0 && jj < nj && kk >= 0 && kk < nk
-                     ? ratio_at(ii, jj, kk, o)
-                     : 1.0;
-      }
+      e[n++] = ratio_at(i, j, k, o);
+      neighbour(o, -1, o), neighbour(o, 1, o);
     }
-    const int di = d == 0, dj = d == 1, dk = d == 2;
-    for (int s = -1; s <= 1; s += 2) {
-      const int ii = i + s * di, jj = j + s * dj, kk = k + s * dk;
-      e[n++] = ii >= 0 && ii < ni && jj >= 0 && jj < nj && kk >= 0 && kk < nk
-                   ? ratio_at(ii, jj, kk, d)
-                   : 1.0;
-    }
+    neighbour(d, -1, d), neighbour(d, 1, d);
     return e;
   };
   auto min_jacobian = [&](int i, int j, int k) {
@@ -357,7 +351,7 @@ int relax_expansion_off_wall(StructuredGrid& g, int nh, const QualityLimits& lim
     for (int ck = k - 1; ck <= k; ++ck)
       for (int cj = j - 1; cj <= j; ++cj)
         for (int ci = i - 1; ci <= i; ++ci)
-          if (ci >= 0 && cj >= 0 && ck >= 0 && ci + 1 < ni && cj + 1 < nj && ck + 1 < nk)
+          if (inside(ci, cj, ck) && inside(ci + 1, cj + 1, ck + 1))
             corner_measures(g, ci, cj, ck, hand, tiny, 1.0, q, u);
     return q;
   };
